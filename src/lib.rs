@@ -1,0 +1,10 @@
+//! aquatint: shore scenes for visual environmental assessment, with the colour of the water
+//! computed from radiative transfer (Kaneda et al. 1991, corrected; see docs/physics.md).
+//!
+//! The stages follow the data flow of docs/design.md: `scene` → `load` → `camera` → `raster`
+//! → `shade` (asking `optics` and `sky`) → `composite` → `output`.
+
+pub mod numeric;
+pub mod optics;
+pub mod radiometry;
+pub mod sky;

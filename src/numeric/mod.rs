@@ -1,0 +1,3 @@
+//! Small numerical tools shared by the physics: quadrature rules.
+
+pub mod quadrature;

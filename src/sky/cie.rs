@@ -1,0 +1,205 @@
+//! CIE sky luminance distributions, relative to the zenith (physics.md §5).
+//!
+//! These are the distributions the paper takes sky light from (its ref. [15], Nishita &
+//! Nakamae 1986): the CIE standard clear sky, the Moon–Spencer overcast sky, and the 15 types
+//! of the CIE general sky (ISO 15469:2004 / CIE S 011/E:2003, parameters of Darula & Kittler
+//! 2002). They give L(θ, γ)/L_z only; the zenith luminance comes from the horizontal
+//! illuminance (`Sky::from_horizontal_illuminance`) and the colour from `colour`.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// A CIE relative sky luminance distribution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CieDistribution {
+    /// CIE 1973 standard clear sky (Kittler), the form of Radiance's `skybright.cal`.
+    Clear,
+    /// CIE standard overcast sky (Moon & Spencer 1942): L/L_z = (1 + 2cosθ)/3.
+    Overcast,
+    /// CIE general sky: gradation φ(θ) = 1 + a·exp(b/cosθ), indicatrix
+    /// f(γ) = 1 + c[exp(dγ) − exp(dπ/2)] + e·cos²γ.
+    General {
+        sky_type: u8,
+        a: f64,
+        b: f64,
+        c: f64,
+        d: f64,
+        e: f64,
+    },
+}
+
+/// Gradation groups I–VI: (a, b).
+const GRADATION: [(f64, f64); 6] = [
+    (4.0, -0.70),
+    (1.1, -0.8),
+    (0.0, -1.0),
+    (-1.0, -0.55),
+    (-1.0, -0.32),
+    (-1.0, -0.15),
+];
+
+/// Indicatrix groups 1–6: (c, d, e).
+const INDICATRIX: [(f64, f64, f64); 6] = [
+    (0.0, -1.0, 0.0),
+    (2.0, -1.5, 0.15),
+    (5.0, -2.5, 0.30),
+    (10.0, -3.0, 0.45),
+    (16.0, -3.0, 0.30),
+    (24.0, -2.8, 0.15),
+];
+
+/// Sky types 1–15 as (gradation group, indicatrix group), both counted from 1.
+const GENERAL_TYPES: [(usize, usize); 15] = [
+    (1, 1),
+    (1, 2),
+    (2, 1),
+    (2, 2),
+    (3, 1),
+    (3, 2),
+    (3, 3),
+    (3, 4),
+    (4, 2),
+    (4, 3),
+    (4, 4),
+    (5, 4),
+    (5, 5),
+    (6, 5),
+    (6, 6),
+];
+
+impl CieDistribution {
+    /// The CIE general sky of type 1–15, or `None` for any other number.
+    pub fn general(sky_type: u8) -> Option<CieDistribution> {
+        let (g, i) = *GENERAL_TYPES.get((sky_type as usize).checked_sub(1)?)?;
+        let (a, b) = GRADATION[g - 1];
+        let (c, d, e) = INDICATRIX[i - 1];
+        Some(CieDistribution::General {
+            sky_type,
+            a,
+            b,
+            c,
+            d,
+            e,
+        })
+    }
+
+    /// L(θ, γ)/L_z for a sky element at zenith cosine `cos_theta`, at angle `gamma` [rad] from
+    /// the sun, with the sun at zenith angle `sun_zenith` [rad]. Directions below the horizon
+    /// (cosθ ≤ 0, where the formulas are undefined) take the horizon value.
+    pub fn relative_luminance(&self, cos_theta: f64, gamma: f64, sun_zenith: f64) -> f64 {
+        let cos_theta = cos_theta.clamp(0.0, 1.0);
+        match *self {
+            CieDistribution::Clear => {
+                let indicatrix = |g: f64| 0.91 + 10.0 * (-3.0 * g).exp() + 0.45 * g.cos().powi(2);
+                let gradation = if cos_theta > 0.0 {
+                    1.0 - (-0.32 / cos_theta).exp()
+                } else {
+                    1.0
+                };
+                indicatrix(gamma) * gradation / (indicatrix(sun_zenith) * (1.0 - (-0.32f64).exp()))
+            }
+            CieDistribution::Overcast => (1.0 + 2.0 * cos_theta) / 3.0,
+            CieDistribution::General { a, b, c, d, e, .. } => {
+                let gradation = |ct: f64| {
+                    if ct > 0.0 {
+                        1.0 + a * (b / ct).exp()
+                    } else {
+                        1.0
+                    }
+                };
+                let indicatrix = |g: f64| {
+                    1.0 + c * ((d * g).exp() - (d * FRAC_PI_2).exp()) + e * g.cos().powi(2)
+                };
+                indicatrix(gamma) * gradation(cos_theta) / (indicatrix(sun_zenith) * gradation(1.0))
+            }
+        }
+    }
+
+    /// ∫ (L/L_z) cosθ dω over the upper hemisphere, so that E_h = L_z × this. Gauss–Legendre
+    /// in cosθ, and the periodic trapezoid rule (spectrally accurate) in azimuth.
+    pub fn horizontal_illuminance_factor(&self, sun_zenith: f64) -> f64 {
+        let rule = crate::numeric::quadrature::GaussLegendre::new(48);
+        let azimuths = 128;
+        let d_phi = 2.0 * PI / azimuths as f64;
+        let sun = glam::DVec3::new(sun_zenith.sin(), 0.0, sun_zenith.cos());
+        rule.integrate(0.0, 1.0, |ct| {
+            let st = (1.0 - ct * ct).max(0.0).sqrt();
+            let ring: f64 = (0..azimuths)
+                .map(|k| {
+                    let phi = k as f64 * d_phi;
+                    let dir = glam::DVec3::new(st * phi.cos(), st * phi.sin(), ct);
+                    let gamma = dir.dot(sun).clamp(-1.0, 1.0).acos();
+                    self.relative_luminance(ct, gamma, sun_zenith)
+                })
+                .sum();
+            ring * d_phi * ct
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_distribution_is_one_at_the_zenith() {
+        // Hard cases #25 and #27.
+        for zs_deg in [0.0_f64, 30.0, 60.0, 85.0] {
+            let zs = zs_deg.to_radians();
+            let mut skies = vec![CieDistribution::Clear, CieDistribution::Overcast];
+            skies.extend((1..=15).map(|t| CieDistribution::general(t).unwrap()));
+            for sky in skies {
+                let l = sky.relative_luminance(1.0, zs, zs);
+                assert!((l - 1.0).abs() < 1e-14, "{sky:?} at Zs = {zs_deg}°: {l}");
+            }
+        }
+    }
+
+    #[test]
+    fn clear_sky_is_finite_at_the_horizon_and_clamped_below() {
+        let zs = 40f64.to_radians();
+        let at_horizon = CieDistribution::Clear.relative_luminance(0.0, 1.0, zs);
+        assert!(at_horizon.is_finite() && at_horizon > 0.0);
+        let just_above = CieDistribution::Clear.relative_luminance(1e-12, 1.0, zs);
+        assert!((at_horizon - just_above).abs() < 1e-9);
+        assert_eq!(
+            CieDistribution::Clear.relative_luminance(-0.5, 1.0, zs),
+            at_horizon
+        );
+    }
+
+    #[test]
+    fn overcast_horizontal_illuminance_is_seven_pi_over_nine() {
+        // Hard case #26: ∫ L cosθ dω = 2.4435 L_z (7π/9).
+        let factor = CieDistribution::Overcast.horizontal_illuminance_factor(0.5);
+        assert!((factor - 7.0 * PI / 9.0).abs() < 1e-6, "{factor}");
+    }
+
+    #[test]
+    fn general_type_5_is_uniform_and_gradation_is_one_at_the_horizon() {
+        // Hard case #27: type 5 constant; φ(90°) = 1.
+        let uniform = CieDistribution::general(5).unwrap();
+        for (ct, g) in [(1.0, 0.2), (0.5, 1.5), (0.01, 3.0)] {
+            assert!((uniform.relative_luminance(ct, g, 0.7) - 1.0).abs() < 1e-14);
+        }
+        let factor = uniform.horizontal_illuminance_factor(0.7);
+        assert!((factor - PI).abs() < 1e-10);
+        for (a, b) in GRADATION {
+            let phi_horizon = 1.0 + a * (b / 1e-300_f64).exp();
+            assert_eq!(phi_horizon, 1.0);
+        }
+    }
+
+    #[test]
+    fn unknown_general_types_are_refused() {
+        assert!(CieDistribution::general(0).is_none());
+        assert!(CieDistribution::general(16).is_none());
+    }
+
+    #[test]
+    fn clear_sky_brightens_toward_the_sun() {
+        let zs = 45f64.to_radians();
+        let near_sun = CieDistribution::Clear.relative_luminance(zs.cos(), 0.05, zs);
+        let away = CieDistribution::Clear.relative_luminance(zs.cos(), 2.5, zs);
+        assert!(near_sun > 5.0 * away);
+    }
+}

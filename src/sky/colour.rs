@@ -1,0 +1,82 @@
+//! The colour model for sky and sun: CIE D-series daylight chromaticities.
+//!
+//! The CIE distributions are luminance only (physics.md §5.4). We colour them with the CIE
+//! daylight locus at a correlated colour temperature (CCT): the sky's CCT runs from
+//! `zenith_cct_k` at the zenith to `horizon_cct_k` at the horizon, linear in reciprocal
+//! temperature (mired) against 1 − cosθ; the sun disk has one CCT. This is our model, stated
+//! as such: the paper does not say how its sky was coloured.
+
+use crate::radiometry::Rgb;
+
+/// Valid range of the CIE daylight-locus polynomials [K].
+pub const CCT_RANGE_K: std::ops::RangeInclusive<f64> = 4000.0..=25000.0;
+
+/// Linear Rec. 709 RGB of unit luminance (Y = 1) for the daylight chromaticity at `cct_k`
+/// (clamped to [`CCT_RANGE_K`]).
+pub fn daylight_rgb(cct_k: f64) -> Rgb {
+    let t = cct_k.clamp(*CCT_RANGE_K.start(), *CCT_RANGE_K.end());
+    let x = if t <= 7000.0 {
+        -4.6070e9 / t.powi(3) + 2.9678e6 / t.powi(2) + 0.09911e3 / t + 0.244063
+    } else {
+        -2.0064e9 / t.powi(3) + 1.9018e6 / t.powi(2) + 0.24748e3 / t + 0.237040
+    };
+    let y = -3.000 * x * x + 2.870 * x - 0.275;
+    xyz_to_linear_srgb(x / y, 1.0, (1.0 - x - y) / y)
+}
+
+/// The linear sRGB (Rec. 709 primaries, D65 white) matrix of IEC 61966-2-1.
+fn xyz_to_linear_srgb(x: f64, y: f64, z: f64) -> Rgb {
+    Rgb::new(
+        3.2406 * x - 1.5372 * y - 0.4986 * z,
+        -0.9689 * x + 1.8758 * y + 0.0415 * z,
+        0.0557 * x - 0.2040 * y + 1.0570 * z,
+    )
+}
+
+/// The sky's colour gradient: unit-luminance RGB as a function of the zenith cosine.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SkyColour {
+    zenith_mired: f64,
+    horizon_mired: f64,
+}
+
+impl SkyColour {
+    pub fn new(zenith_cct_k: f64, horizon_cct_k: f64) -> SkyColour {
+        SkyColour {
+            zenith_mired: 1e6 / zenith_cct_k,
+            horizon_mired: 1e6 / horizon_cct_k,
+        }
+    }
+
+    /// Unit-luminance RGB at zenith cosine `cos_theta` (clamped to the upper hemisphere).
+    pub fn at(&self, cos_theta: f64) -> Rgb {
+        let w = 1.0 - cos_theta.clamp(0.0, 1.0);
+        let mired = self.zenith_mired + (self.horizon_mired - self.zenith_mired) * w;
+        daylight_rgb(1e6 / mired)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn d65_is_nearly_white_and_every_colour_has_unit_luminance() {
+        let d65 = daylight_rgb(6504.0);
+        for c in d65.0 {
+            assert!((c - 1.0).abs() < 0.01, "{d65:?}");
+        }
+        for t in [4000.0, 5500.0, 9000.0, 15000.0, 25000.0] {
+            let rgb = daylight_rgb(t);
+            assert!((rgb.luminance() - 1.0).abs() < 1e-3, "{t} K: {rgb:?}");
+        }
+    }
+
+    #[test]
+    fn high_temperatures_are_blue_and_low_ones_warm() {
+        let blue = daylight_rgb(20000.0);
+        assert!(blue.0[2] > blue.0[1] && blue.0[1] > blue.0[0]);
+        let warm = daylight_rgb(4500.0);
+        assert!(warm.0[0] > warm.0[2]);
+    }
+}
