@@ -4,7 +4,9 @@
 //! The stages follow the data flow of docs/design.md: `scene` → `load` → `camera` → `raster`
 //! → `shade` (asking `optics` and `sky`) → `composite` → `output`.
 
+pub mod geometry;
 pub mod numeric;
 pub mod optics;
 pub mod radiometry;
 pub mod sky;
+pub mod srgb;
