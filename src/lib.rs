@@ -4,9 +4,11 @@
 //! The stages follow the data flow of docs/design.md: `scene` → `load` → `camera` → `raster`
 //! → `shade` (asking `optics` and `sky`) → `composite` → `output`.
 
+pub mod camera;
 pub mod geometry;
 pub mod numeric;
 pub mod optics;
 pub mod radiometry;
+pub mod raster;
 pub mod sky;
 pub mod srgb;

@@ -1,0 +1,143 @@
+//! The visibility buffer written by scan conversion and the G-buffer resolved from it.
+//!
+//! Scan conversion stores only what the depth test needs (triangle id, barycentrics, 1/w);
+//! attributes are interpolated once per sample afterwards, for the surviving triangle only.
+
+use super::scene::RasterScene;
+use glam::{Vec2, Vec3};
+use rayon::prelude::*;
+
+/// The nearest fragment of one sample so far.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VisSample {
+    /// 1/w of the nearest fragment; 0 where nothing was drawn (w = ∞).
+    pub inv_w: f32,
+    pub source: u32,
+    pub bary: Vec3,
+}
+
+impl VisSample {
+    pub const NONE: u32 = u32::MAX;
+    pub const EMPTY: VisSample = VisSample {
+        inv_w: 0.0,
+        source: VisSample::NONE,
+        bary: Vec3::ZERO,
+    };
+}
+
+/// What a sample sees.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[repr(u8)]
+pub enum SurfaceKind {
+    /// Nothing: the sky.
+    #[default]
+    Sky,
+    /// An opaque mesh (terrain, building).
+    Opaque,
+    /// The water surface.
+    Water,
+}
+
+/// One G-buffer sample.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct GSample {
+    pub kind: SurfaceKind,
+    /// Depth along the viewing direction [m] (∞ for sky).
+    pub view_depth_m: f32,
+    /// Position in render coordinates (site axes, camera at the origin) [m].
+    pub position: Vec3,
+    /// Unit shading normal, turned toward the camera.
+    pub normal: Vec3,
+    pub uv: Vec2,
+    /// Linear albedo: material colour × texture × vertex colour.
+    pub albedo: Vec3,
+    /// Material index (u32::MAX for water and sky).
+    pub material: u32,
+    /// Source triangle index (u32::MAX for water and sky).
+    pub triangle: u32,
+    /// Depth of water below the surface point [m] (water samples only).
+    pub water_depth_m: f32,
+}
+
+impl GSample {
+    pub const SKY: GSample = GSample {
+        kind: SurfaceKind::Sky,
+        view_depth_m: f32::INFINITY,
+        position: Vec3::ZERO,
+        normal: Vec3::ZERO,
+        uv: Vec2::ZERO,
+        albedo: Vec3::ZERO,
+        material: u32::MAX,
+        triangle: u32::MAX,
+        water_depth_m: 0.0,
+    };
+}
+
+/// Row-major G-buffer of one sample per pixel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GBuffer {
+    pub width: u32,
+    pub height: u32,
+    pub samples: Vec<GSample>,
+}
+
+impl GBuffer {
+    pub fn at(&self, x: u32, y: u32) -> &GSample {
+        &self.samples[(y * self.width + x) as usize]
+    }
+}
+
+/// Interpolates the surviving triangle's attributes for every sample.
+pub fn resolve(visibility: &[VisSample], scene: &RasterScene, width: u32, height: u32) -> GBuffer {
+    let samples = visibility
+        .par_iter()
+        .map(|v| {
+            if v.source == VisSample::NONE {
+                return GSample::SKY;
+            }
+            resolve_sample(v, scene)
+        })
+        .collect();
+    GBuffer {
+        width,
+        height,
+        samples,
+    }
+}
+
+fn resolve_sample(v: &VisSample, scene: &RasterScene) -> GSample {
+    let triangle = &scene.triangles[v.source as usize];
+    let [i0, i1, i2] = triangle.vertices.map(|i| i as usize);
+    let b = v.bary;
+    let interpolate3 = |a: &[Vec3]| a[i0] * b.x + a[i1] * b.y + a[i2] * b.z;
+    let position = interpolate3(&scene.positions);
+    let face_normal = (scene.positions[i1] - scene.positions[i0])
+        .cross(scene.positions[i2] - scene.positions[i0])
+        .normalize_or_zero();
+    let mut normal = if triangle.smooth {
+        interpolate3(&scene.normals).normalize_or(face_normal)
+    } else {
+        face_normal
+    };
+    // Two-sided: the camera is at the render origin, so −position points at it.
+    if normal.dot(position) > 0.0 {
+        normal = -normal;
+    }
+    let uv = scene.uvs[i0] * b.x + scene.uvs[i1] * b.y + scene.uvs[i2] * b.z;
+    let material = &scene.materials[triangle.material as usize];
+    let mut albedo = material.base_colour * interpolate3(&scene.colours);
+    if let Some(texture) = &material.base_colour_texture {
+        albedo *= texture.sample(uv);
+    }
+    GSample {
+        kind: super::gbuffer::SurfaceKind::Opaque,
+        view_depth_m: 1.0 / v.inv_w,
+        position,
+        normal,
+        uv,
+        albedo,
+        material: triangle.material,
+        triangle: v.source,
+        water_depth_m: 0.0,
+    }
+}

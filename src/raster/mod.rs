@@ -1,0 +1,140 @@
+//! Scan conversion of the scene into a G-buffer.
+//!
+//! How it works (see docs/design.md for the why):
+//! 1. every triangle is transformed to homogeneous pixel coordinates by the camera's K·R
+//!    matrix and clipped there against the near plane and a guard band (`clip`);
+//! 2. survivors are snapped to 1/256 pixel and set up as integer edge functions with the
+//!    top-left rule (`setup`), then binned to full-width bands of rows in submission order;
+//! 3. bands are scan-converted in parallel (`bands`): one sample per pixel at the given offset
+//!    (the pixel centre unless supersampling), depth-tested on 1/w into a visibility buffer;
+//! 4. attributes of the surviving triangles are interpolated perspective-correctly into the
+//!    G-buffer (`gbuffer`), and the water plane fills in where it is the nearest surface
+//!    (`water_plane`).
+//!
+//! The output does not depend on the number of threads: each pixel is owned by one band and
+//! each band draws its triangles in submission order. This module knows nothing of light.
+
+pub mod bands;
+pub mod clip;
+pub mod gbuffer;
+pub mod scene;
+pub mod setup;
+pub mod water_plane;
+
+use crate::camera::PinholeCamera;
+use bands::{Fragment, bin, scan_convert};
+use clip::{ClipPlanes, ClipVertex, clip_triangle};
+use gbuffer::{GBuffer, VisSample, resolve};
+use glam::{Vec2, Vec3};
+use rayon::prelude::*;
+pub use scene::{RasterScene, RasterTriangle};
+use setup::{FIXED_ONE, TriangleSetup};
+pub use water_plane::WaterPlane;
+
+/// Projects, clips and sets up every triangle of `scene` for one sample offset.
+pub fn setup_triangles(scene: &RasterScene, camera: &PinholeCamera, sample_offset: Vec2) -> Vec<TriangleSetup> {
+    let clip_from_render = camera.clip_from_render().as_dmat3();
+    let planes = ClipPlanes::for_image(camera.width(), camera.height());
+    let offset = fixed_offset(sample_offset);
+    let per_triangle: Vec<Vec<TriangleSetup>> = scene
+        .triangles
+        .par_iter()
+        .enumerate()
+        .map(|(index, triangle)| {
+            let corners: [ClipVertex; 3] = std::array::from_fn(|k| {
+                let mut bary = Vec3::ZERO;
+                bary[k] = 1.0;
+                ClipVertex {
+                    clip: clip_from_render * scene.positions[triangle.vertices[k] as usize].as_dvec3(),
+                    source_bary: bary,
+                }
+            });
+            let polygon = clip_triangle(corners, &planes);
+            let v = polygon.as_slice();
+            (1..v.len().saturating_sub(1))
+                .filter_map(|k| {
+                    TriangleSetup::new([v[0], v[k], v[k + 1]], index as u32, offset, camera.width(), camera.height())
+                })
+                .collect()
+        })
+        .collect();
+    per_triangle.into_iter().flatten().collect()
+}
+
+/// Scan-converts `setups` into a visibility buffer (nearest fragment per pixel).
+pub fn visibility(
+    setups: &[TriangleSetup],
+    width: u32,
+    height: u32,
+    sample_offset: Vec2,
+    after_band: &(dyn Fn() + Sync),
+) -> Vec<VisSample> {
+    let bins = bin(setups, height);
+    let mut buffer = vec![VisSample::EMPTY; (width * height) as usize];
+    scan_convert(
+        setups,
+        &bins,
+        width,
+        fixed_offset(sample_offset),
+        &mut buffer,
+        |pixel: &mut VisSample, f: &Fragment| {
+            // Strictly nearer wins, so the first of two equal depths (in submission order) stays.
+            if f.inv_w > pixel.inv_w {
+                *pixel = VisSample {
+                    inv_w: f.inv_w,
+                    source: f.source,
+                    bary: f.bary,
+                };
+            }
+        },
+        after_band,
+    );
+    buffer
+}
+
+/// The whole raster stage for one sample offset: meshes, then the water plane.
+pub fn render_gbuffer(
+    scene: &RasterScene,
+    camera: &PinholeCamera,
+    sample_offset: Vec2,
+    water: Option<&WaterPlane>,
+    after_band: &(dyn Fn() + Sync),
+) -> GBuffer {
+    let setups = setup_triangles(scene, camera, sample_offset);
+    let vis = visibility(&setups, camera.width(), camera.height(), sample_offset, after_band);
+    let mut gbuffer = resolve(&vis, scene, camera.width(), camera.height());
+    if let Some(water) = water {
+        water_plane::fill_water(&mut gbuffer, camera, sample_offset, water);
+    }
+    gbuffer
+}
+
+/// Number of bands `render_gbuffer` reports through `after_band`.
+pub fn band_count(height: u32) -> u64 {
+    (height as usize).div_ceil(bands::BAND_ROWS) as u64
+}
+
+/// A sample offset in [0, 1)² as fixed-point units inside the pixel.
+fn fixed_offset(offset: Vec2) -> (i64, i64) {
+    let to_fixed = |v: f32| ((v as f64 * FIXED_ONE as f64).round() as i64).clamp(0, FIXED_ONE - 1);
+    (to_fixed(offset.x), to_fixed(offset.y))
+}
+
+/// Sample offsets inside the pixel for `n` samples: the centre for one sample, otherwise the
+/// first n points of the R2 low-discrepancy sequence (Roberts 2018), which stratifies well
+/// for any n and is the same on every run.
+pub fn sample_offsets(n: u32) -> Vec<Vec2> {
+    if n <= 1 {
+        return vec![Vec2::splat(0.5)];
+    }
+    // The plastic number's powers give the R2 generators.
+    let g = 1.324_717_957_244_746_f64;
+    let (a1, a2) = (1.0 / g, 1.0 / (g * g));
+    (0..n)
+        .map(|i| {
+            let x = (0.5 + a1 * i as f64).fract();
+            let y = (0.5 + a2 * i as f64).fract();
+            Vec2::new(x as f32, y as f32)
+        })
+        .collect()
+}
