@@ -6,6 +6,7 @@
 
 pub mod camera;
 pub mod geometry;
+pub mod load;
 pub mod numeric;
 pub mod optics;
 pub mod radiometry;

@@ -1,0 +1,582 @@
+//! Wavefront OBJ (+ MTL) via `tobj`.
+//!
+//! `tobj` does the parsing; this file does what it does not: it resolves `mtllib` and
+//! `map_Kd` paths, turns a missing material library into a warning, reports the line of a
+//! syntax error (tobj's errors carry no position, so the reader counts the lines it hands
+//! out), and checks beforehand the inputs on which tobj would index out of range or
+//! overflow (relative face indices before the first vertex, `Kd` with fewer than three
+//! numbers), so that no file can panic it.
+
+use super::texture::decode_texture;
+use super::{LoadError, LoadOptions};
+use crate::geometry::transform::UpAxis;
+use crate::geometry::{Material, Mesh, Model, ModelStats, Texture, Wrap};
+use glam::{DVec3, Vec2, Vec3};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::fs;
+use std::io::{self, BufRead, Read};
+use std::panic::{self, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Always these, never `tobj::LoadOptions::default()`, which sets every flag to false and
+/// hands back quads as quads.
+const TOBJ_OPTIONS: tobj::LoadOptions = tobj::LoadOptions {
+    triangulate: true,
+    single_index: true,
+    ignore_points: true,
+    ignore_lines: true,
+};
+
+/// Loads an OBJ file and the MTL libraries and textures it names, into site axes through
+/// `options.obj_up_axis`.
+pub(crate) fn load_obj(path: &Path, options: &LoadOptions) -> Result<Model, LoadError> {
+    let bytes = fs::read(path).map_err(|source| LoadError::Io {
+        path: path.to_path_buf(),
+        what: "the file".to_owned(),
+        source,
+    })?;
+    check_obj_text(path, &bytes)?;
+
+    let folder = path.parent().unwrap_or(Path::new(""));
+    let warnings = RefCell::new(Vec::new());
+    let libraries = RefCell::new(Vec::new());
+    let mut reader = LineCountingReader::new(&bytes);
+    let parsed = panic::catch_unwind(AssertUnwindSafe(|| {
+        tobj::load_obj_buf(&mut reader, &TOBJ_OPTIONS, |mtl| {
+            load_material_library(path, &folder.join(mtl), &libraries, &warnings)
+        })
+    }))
+    .map_err(|payload| LoadError::Internal {
+        path: path.to_path_buf(),
+        message: super::panic_message(payload.as_ref()),
+    })?;
+    let (obj_models, obj_materials) = parsed.map_err(|e| LoadError::ObjSyntax {
+        path: path.to_path_buf(),
+        line: reader.current_line(),
+        problem: describe_tobj_error(e),
+    })?;
+    // A failed library was already reported by the loader closure.
+    let obj_materials = obj_materials.unwrap_or_default();
+
+    let mut warnings = warnings.into_inner();
+    let mut materials = convert_materials(
+        path,
+        &obj_materials,
+        &libraries.into_inner(),
+        folder,
+        options,
+        &mut warnings,
+    );
+    let mut default_material = None;
+    let mut meshes = Vec::new();
+    let mut vertices = 0;
+    for model in &obj_models {
+        let Some(mut mesh) = convert_mesh(path, model, &mut warnings)? else {
+            continue;
+        };
+        mesh.material = match model.mesh.material_id {
+            Some(i) if i < obj_materials.len() => i,
+            _ => *default_material.get_or_insert_with(|| {
+                materials.push(Material::default_grey());
+                materials.len() - 1
+            }),
+        };
+        if options.obj_up_axis != UpAxis::Z {
+            mesh.transform(&options.obj_up_axis.site_from_source());
+        }
+        vertices += mesh.positions.len();
+        meshes.push(mesh);
+    }
+    let triangles: usize = meshes.iter().map(|m| m.triangles.len()).sum();
+    if triangles == 0 {
+        return Err(LoadError::NoTriangles {
+            path: path.to_path_buf(),
+            detail: "; OBJ faces are `f` lines with three or more vertices".to_owned(),
+        });
+    }
+    let stats = ModelStats {
+        meshes: meshes.len(),
+        primitives: meshes.len(),
+        nodes: 0,
+        vertices,
+        instances: meshes.len(),
+        triangles,
+    };
+    Ok(Model {
+        source: path.to_path_buf(),
+        meshes,
+        materials,
+        stats,
+        warnings,
+    })
+}
+
+/// A `BufRead` over bytes in memory that counts the newlines handed out, so that when tobj
+/// fails on a line (it reads one line, parses it, and returns the error at once) the line
+/// number is known.
+struct LineCountingReader<'a> {
+    bytes: &'a [u8],
+    position: usize,
+    newlines: usize,
+}
+
+impl<'a> LineCountingReader<'a> {
+    fn new(bytes: &'a [u8]) -> Self {
+        LineCountingReader {
+            bytes,
+            position: 0,
+            newlines: 0,
+        }
+    }
+
+    /// 1-based number of the line the last byte handed out belongs to.
+    fn current_line(&self) -> usize {
+        match self.position.checked_sub(1).map(|i| self.bytes[i]) {
+            Some(b'\n') => self.newlines,
+            _ => self.newlines + 1,
+        }
+    }
+}
+
+impl Read for LineCountingReader<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let available = self.fill_buf()?;
+        let n = available.len().min(buf.len());
+        buf[..n].copy_from_slice(&available[..n]);
+        self.consume(n);
+        Ok(n)
+    }
+}
+
+impl BufRead for LineCountingReader<'_> {
+    fn fill_buf(&mut self) -> io::Result<&[u8]> {
+        Ok(&self.bytes[self.position..])
+    }
+
+    fn consume(&mut self, amount: usize) {
+        let end = (self.position + amount).min(self.bytes.len());
+        self.newlines += self.bytes[self.position..end]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        self.position = end;
+    }
+}
+
+/// Numbered lines of a text, split on `\n` (a trailing `\r` is whitespace to the parsers).
+/// Lines that are not UTF-8 are skipped here; tobj reports them.
+fn numbered_lines(bytes: &[u8]) -> impl Iterator<Item = (usize, &str)> {
+    bytes
+        .split(|&b| b == b'\n')
+        .enumerate()
+        .filter_map(|(i, line)| Some((i + 1, std::str::from_utf8(line).ok()?)))
+}
+
+/// Checks what tobj does not, or checks only after the object is finished (so that its
+/// error could not name the line), or would panic on: non-finite numbers, face indices out
+/// of range (tobj resolves relative indices with unchecked arithmetic), empty faces, and
+/// vertex colours given for some vertices but not others.
+fn check_obj_text(path: &Path, bytes: &[u8]) -> Result<(), LoadError> {
+    let syntax = |line: usize, problem: String| LoadError::ObjSyntax {
+        path: path.to_path_buf(),
+        line,
+        problem,
+    };
+    // Positive indices may refer forward (tobj resolves them when the object ends), so they
+    // are checked against the totals; relative ones against the counts so far.
+    let mut totals = [0usize; 3];
+    for (_, line) in numbered_lines(bytes) {
+        match line.split_whitespace().next() {
+            Some("v") => totals[0] += 1,
+            Some("vt") => totals[1] += 1,
+            Some("vn") => totals[2] += 1,
+            _ => {}
+        }
+    }
+    let mut so_far = [0usize; 3];
+    let mut first_vertex_has_colour = None;
+    for (number, line) in numbered_lines(bytes) {
+        let mut words = line.split_whitespace();
+        let keyword = words.next();
+        let kind = match keyword {
+            Some("v") => 0,
+            Some("vt") => 1,
+            Some("vn") => 2,
+            Some("f") => {
+                check_face(words, &totals, &so_far).map_err(|p| syntax(number, p))?;
+                continue;
+            }
+            _ => continue,
+        };
+        so_far[kind] += 1;
+        let numbers: Vec<f64> = words.map_while(|w| w.parse().ok()).collect();
+        if numbers.iter().any(|x| !x.is_finite()) {
+            return Err(syntax(
+                number,
+                format!("non-finite number in `{}` line", keyword.unwrap_or("")),
+            ));
+        }
+        if kind == 0 {
+            let has_colour = numbers.len() >= 6;
+            if *first_vertex_has_colour.get_or_insert(has_colour) != has_colour {
+                return Err(syntax(
+                    number,
+                    "vertex colours (`v x y z r g b`) must be given for all vertices or none"
+                        .to_owned(),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Checks the `v/vt/vn` references of one `f` line.
+fn check_face<'a>(
+    corners: impl Iterator<Item = &'a str>,
+    totals: &[usize; 3],
+    so_far: &[usize; 3],
+) -> Result<(), String> {
+    const WHAT: [&str; 3] = ["vertex", "texture coordinate", "normal"];
+    const PLURAL: [&str; 3] = ["vertices", "texture coordinates", "normals"];
+    let mut count = 0;
+    for corner in corners {
+        count += 1;
+        for (kind, field) in corner.split('/').enumerate().take(3) {
+            // Unparsable fields are tobj's to report (as a face parse error).
+            let Ok(index) = field.parse::<i64>() else {
+                continue;
+            };
+            // tobj ignores positive vt and vn references when the file has none of them;
+            // negative ones it still resolves, with arithmetic that can overflow.
+            if kind > 0 && totals[kind] == 0 && index > 0 {
+                continue;
+            }
+            let valid = if index > 0 {
+                index.unsigned_abs() <= totals[kind] as u64
+            } else {
+                index < 0 && index.unsigned_abs() <= so_far[kind] as u64
+            };
+            if !valid {
+                return Err(format!(
+                    "face refers to {} {index}, but the file has {} {}{}",
+                    WHAT[kind],
+                    totals[kind],
+                    PLURAL[kind],
+                    if index < 0 {
+                        format!(" ({} before this line)", so_far[kind])
+                    } else {
+                        String::new()
+                    }
+                ));
+            }
+        }
+    }
+    if count == 0 {
+        return Err("face has no vertices".to_owned());
+    }
+    Ok(())
+}
+
+/// Where one MTL file's materials came from, so that `map_Kd` resolves against its folder.
+struct MaterialLibrary {
+    folder: PathBuf,
+    material_count: usize,
+}
+
+/// The material loader handed to tobj: reads one `mtllib`, or warns and yields nothing.
+fn load_material_library(
+    obj_path: &Path,
+    mtl_path: &Path,
+    libraries: &RefCell<Vec<MaterialLibrary>>,
+    warnings: &RefCell<Vec<String>>,
+) -> tobj::MTLLoadResult {
+    let warn = |text: String| warnings.borrow_mut().push(text);
+    let bytes = match fs::read(mtl_path) {
+        Ok(bytes) => bytes,
+        Err(e) => {
+            warn(format!(
+                "{}: material library {} cannot be read ({e}); its materials are drawn in \
+                 the default grey",
+                obj_path.display(),
+                mtl_path.display()
+            ));
+            return Err(tobj::LoadError::OpenFileFailed);
+        }
+    };
+    if let Some((line, problem)) = find_mtl_problem(&bytes) {
+        warn(format!(
+            "{}: material library {} line {line}: {problem}; its materials are drawn in the \
+             default grey",
+            obj_path.display(),
+            mtl_path.display()
+        ));
+        return Err(tobj::LoadError::MaterialParseError);
+    }
+    let mut reader = LineCountingReader::new(&bytes);
+    match tobj::load_mtl_buf(&mut reader) {
+        Ok((materials, names)) => {
+            libraries.borrow_mut().push(MaterialLibrary {
+                folder: mtl_path.parent().unwrap_or(Path::new("")).to_path_buf(),
+                material_count: materials.len(),
+            });
+            Ok((materials, names))
+        }
+        Err(e) => {
+            warn(format!(
+                "{}: material library {} line {}: {}; its materials are drawn in the default \
+                 grey",
+                obj_path.display(),
+                mtl_path.display(),
+                reader.current_line(),
+                describe_tobj_error(e)
+            ));
+            Err(e)
+        }
+    }
+}
+
+/// tobj unwraps when a colour statement has fewer than three numbers; find that first.
+fn find_mtl_problem(bytes: &[u8]) -> Option<(usize, String)> {
+    numbered_lines(bytes).find_map(|(number, line)| {
+        let mut words = line.split_whitespace();
+        let keyword = words.next()?;
+        let colour = matches!(keyword, "Ka" | "Kd" | "Ks" | "Ke");
+        (colour && words.count() < 3)
+            .then(|| (number, format!("`{keyword}` needs three numbers (r g b)")))
+    })
+}
+
+fn describe_tobj_error(e: tobj::LoadError) -> String {
+    match e {
+        tobj::LoadError::ReadError => "cannot read the line (is the file UTF-8 text?)".to_owned(),
+        other => other.to_string(),
+    }
+}
+
+/// tobj materials → ours, in the same order, so tobj's `material_id` indexes both.
+fn convert_materials(
+    obj_path: &Path,
+    obj_materials: &[tobj::Material],
+    libraries: &[MaterialLibrary],
+    obj_folder: &Path,
+    options: &LoadOptions,
+    warnings: &mut Vec<String>,
+) -> Vec<Material> {
+    // tobj appends each library's materials in load order.
+    let mut folders = libraries
+        .iter()
+        .flat_map(|l| std::iter::repeat_n(l.folder.as_path(), l.material_count));
+    let mut textures: HashMap<PathBuf, Option<Arc<Texture>>> = HashMap::new();
+    obj_materials
+        .iter()
+        .map(|m| {
+            let folder = folders.next().unwrap_or(obj_folder);
+            let texture = m.diffuse_texture.as_deref().and_then(|name| {
+                let texture_path = folder.join(texture_file_name(name));
+                textures
+                    .entry(texture_path.clone())
+                    .or_insert_with(|| {
+                        load_texture_file(obj_path, &m.name, &texture_path, options, warnings)
+                    })
+                    .clone()
+            });
+            // Without Kd, a textured material shows its texture as is; an untextured one
+            // gets the default grey.
+            let base_colour = match m.diffuse {
+                Some(kd) => Vec3::new(kd[0] as f32, kd[1] as f32, kd[2] as f32),
+                None if texture.is_some() => Vec3::ONE,
+                None => Material::default_grey().base_colour,
+            };
+            Material {
+                name: m.name.clone(),
+                base_colour,
+                base_colour_texture: texture,
+            }
+        })
+        .collect()
+}
+
+/// The file name in a `map_Kd` statement: options such as `-s 1 1 1` come first and the
+/// name last; Windows exporters write backslashes.
+fn texture_file_name(statement: &str) -> String {
+    let name = if statement.starts_with('-') {
+        statement.split_whitespace().last().unwrap_or(statement)
+    } else {
+        statement
+    };
+    name.replace('\\', "/")
+}
+
+fn load_texture_file(
+    obj_path: &Path,
+    material: &str,
+    texture_path: &Path,
+    options: &LoadOptions,
+    warnings: &mut Vec<String>,
+) -> Option<Arc<Texture>> {
+    let decoded = fs::read(texture_path)
+        .map_err(|e| e.to_string())
+        .and_then(|bytes| {
+            decode_texture(
+                &bytes,
+                options.max_texture_pixels,
+                Wrap::Repeat,
+                Wrap::Repeat,
+            )
+            .map_err(|e| e.to_string())
+        });
+    match decoded {
+        Ok(texture) => Some(Arc::new(texture)),
+        Err(e) => {
+            warnings.push(format!(
+                "{}: texture {} of material {material:?} is not used: {e}",
+                obj_path.display(),
+                texture_path.display()
+            ));
+            None
+        }
+    }
+}
+
+/// One tobj model → one mesh (material not yet set), or `None` when it has no triangles.
+fn convert_mesh(
+    path: &Path,
+    model: &tobj::Model,
+    warnings: &mut Vec<String>,
+) -> Result<Option<Mesh>, LoadError> {
+    let m = &model.mesh;
+    if m.indices.is_empty() {
+        return Ok(None);
+    }
+    let bad = |problem: String| LoadError::BadGeometry {
+        path: path.to_path_buf(),
+        mesh: format!("object {:?}", model.name),
+        problem,
+    };
+    let positions: Vec<DVec3> = m
+        .positions
+        .chunks_exact(3)
+        .map(|p| DVec3::new(p[0], p[1], p[2]))
+        .collect();
+    if positions.iter().any(|p| !p.is_finite()) {
+        return Err(bad("non-finite vertex position".to_owned()));
+    }
+    let n = positions.len();
+    if !m.indices.len().is_multiple_of(3) {
+        return Err(bad("face indices are not whole triangles".to_owned()));
+    }
+    if let Some(&i) = m.indices.iter().find(|&&i| i as usize >= n) {
+        return Err(bad(format!("index {i} out of range ({n} vertices)")));
+    }
+    let triangles = m
+        .indices
+        .chunks_exact(3)
+        .map(|t| [t[0], t[1], t[2]])
+        .collect();
+
+    let mut partial = |attribute: &str| {
+        warnings.push(format!(
+            "{}: object {:?} gives {attribute} for some vertices only; they are ignored",
+            path.display(),
+            model.name
+        ));
+    };
+    let normals = match m.normals.len() {
+        0 => None,
+        len if len == 3 * n => Some(
+            m.normals
+                .chunks_exact(3)
+                .map(|v| Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32).normalize_or_zero())
+                .collect(),
+        ),
+        _ => {
+            partial("normals");
+            None
+        }
+    };
+    // OBJ puts v = 0 at the bottom of the image; ours (glTF's) at the top.
+    let uvs = match m.texcoords.len() {
+        0 => None,
+        len if len == 2 * n => Some(
+            m.texcoords
+                .chunks_exact(2)
+                .map(|t| Vec2::new(t[0] as f32, 1.0 - t[1] as f32))
+                .collect(),
+        ),
+        _ => {
+            partial("texture coordinates");
+            None
+        }
+    };
+    let colours = match m.vertex_color.len() {
+        0 => None,
+        len if len == 3 * n => Some(
+            m.vertex_color
+                .chunks_exact(3)
+                .map(|c| Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32))
+                .collect(),
+        ),
+        _ => {
+            partial("vertex colours");
+            None
+        }
+    };
+    Ok(Some(Mesh {
+        name: model.name.clone(),
+        positions,
+        normals,
+        uvs,
+        colours,
+        triangles,
+        material: 0,
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_counter_names_the_line_being_parsed() {
+        let text = b"v 0 0 0\nv 1 0 0\nf 1 2 x\n";
+        let mut r = LineCountingReader::new(text);
+        let mut line = String::new();
+        for expected in 1..=3 {
+            line.clear();
+            r.read_line(&mut line).expect("in memory");
+            assert_eq!(r.current_line(), expected);
+        }
+        // Without a final newline the last line still counts.
+        let mut r = LineCountingReader::new(b"a\nb");
+        let mut s = String::new();
+        r.read_to_string(&mut s).expect("in memory");
+        assert_eq!(r.current_line(), 2);
+    }
+
+    #[test]
+    fn relative_indices_before_the_first_vertex_are_caught() {
+        let err = check_obj_text(
+            Path::new("t.obj"),
+            b"v 0 0 0\nf -1 -2 -3\nv 1 1 1\nv 2 2 2\n",
+        )
+        .expect_err("-2 precedes the file's vertices");
+        assert!(matches!(err, LoadError::ObjSyntax { line: 2, .. }), "{err}");
+    }
+
+    #[test]
+    fn texture_names_drop_options_and_backslashes() {
+        assert_eq!(texture_file_name("-s 1 1 1 tex\\wood.png"), "tex/wood.png");
+        assert_eq!(texture_file_name("my wood.png"), "my wood.png");
+    }
+
+    #[test]
+    fn short_colour_statement_is_found_before_tobj_unwraps_it() {
+        assert_eq!(
+            find_mtl_problem(b"newmtl a\nKd 0.5 0.5\n").map(|p| p.0),
+            Some(2)
+        );
+        assert_eq!(find_mtl_problem(b"newmtl a\nKd 0.5 0.5 0.5\n"), None);
+    }
+}
