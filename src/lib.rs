@@ -5,11 +5,16 @@
 //! → `shade` (asking `optics` and `sky`) → `composite` → `output`.
 
 pub mod camera;
+pub mod composite;
 pub mod geometry;
 pub mod load;
 pub mod numeric;
 pub mod optics;
+pub mod output;
 pub mod radiometry;
 pub mod raster;
+pub mod render;
+pub mod scene;
+pub mod shade;
 pub mod sky;
 pub mod srgb;

@@ -57,8 +57,13 @@ mod tests {
         // The two pieces meet continuously.
         let power_piece = ((0.04045f32 + 0.055) / 1.055).powf(2.4);
         assert!((decode(0.04045) - power_piece).abs() < 1e-7);
-        assert!((encode(0.003_130_8) - (1.055 * 0.003_130_8f32.powf(1.0 / 2.4) - 0.055)).abs() < 1e-6);
-        assert!((encode(7.0) - 1.0).abs() < 1e-6, "HDR values clip only at encoding");
+        assert!(
+            (encode(0.003_130_8) - (1.055 * 0.003_130_8f32.powf(1.0 / 2.4) - 0.055)).abs() < 1e-6
+        );
+        assert!(
+            (encode(7.0) - 1.0).abs() < 1e-6,
+            "HDR values clip only at encoding"
+        );
         assert_eq!(encode_u8(7.0), 255);
     }
 }

@@ -24,12 +24,26 @@ fn coverage(triangles: &[[(f64, f64); 3]], width: u32, height: u32) -> Vec<u32> 
         .iter()
         .enumerate()
         .filter_map(|(i, t)| {
-            TriangleSetup::new(t.map(|(x, y)| screen_vertex(x, y)), i as u32, CENTRE, width, height)
+            TriangleSetup::new(
+                t.map(|(x, y)| screen_vertex(x, y)),
+                i as u32,
+                CENTRE,
+                width,
+                height,
+            )
         })
         .collect();
     let bins = bin(&setups, height);
     let mut cells: Vec<u32> = vec![0; (width * height) as usize];
-    scan_convert(&setups, &bins, width, CENTRE, &mut cells, |c: &mut u32, _: &Fragment| *c += 1, &|| {});
+    scan_convert(
+        &setups,
+        &bins,
+        width,
+        CENTRE,
+        &mut cells,
+        |c: &mut u32, _: &Fragment| *c += 1,
+        &|| {},
+    );
     cells
 }
 
@@ -55,7 +69,12 @@ fn rotated_quads_never_cover_a_pixel_twice_and_leave_no_gaps() {
         let angle = step as f64 * 0.0349;
         let (s, c) = angle.sin_cos();
         let corner = |u: f64, v: f64| (32.0 + c * u - s * v, 32.0 + s * u + c * v);
-        let q = [corner(-20.0, -13.0), corner(19.0, -15.0), corner(17.0, 21.0), corner(-18.0, 14.0)];
+        let q = [
+            corner(-20.0, -13.0),
+            corner(19.0, -15.0),
+            corner(17.0, 21.0),
+            corner(-18.0, 14.0),
+        ];
         let cover = coverage(&[[q[0], q[1], q[2]], [q[0], q[2], q[3]]], w, h);
         for py in 0..h {
             for px in 0..w {
@@ -129,8 +148,16 @@ fn a_triangle_crossing_the_camera_plane_is_clipped_not_smeared() {
     let camera = PinholeCamera::look_at(eye, eye + DVec3::Y, DVec3::Z, 60.0, 96, 64).unwrap();
     // One vertex far in front, two behind the camera (y < eye.y), spanning the view.
     let tris = [
-        [eye + DVec3::new(0.0, 40.0, -1.0), eye + DVec3::new(-30.0, -10.0, -2.0), eye + DVec3::new(25.0, -5.0, 4.0)],
-        [eye + DVec3::new(-6.0, 10.0, 1.0), eye + DVec3::new(30.0, -3.0, 2.0), eye + DVec3::new(4.0, -8.0, -3.0)],
+        [
+            eye + DVec3::new(0.0, 40.0, -1.0),
+            eye + DVec3::new(-30.0, -10.0, -2.0),
+            eye + DVec3::new(25.0, -5.0, 4.0),
+        ],
+        [
+            eye + DVec3::new(-6.0, 10.0, 1.0),
+            eye + DVec3::new(30.0, -3.0, 2.0),
+            eye + DVec3::new(4.0, -8.0, -3.0),
+        ],
     ];
     let scene = scene_of(&tris, &camera);
     let g = render_gbuffer(&scene, &camera, Vec2::splat(0.5), None, &|| {});
@@ -148,14 +175,24 @@ fn a_triangle_crossing_the_camera_plane_is_clipped_not_smeared() {
             }
         }
     }
-    assert!(covered > 500, "the test must exercise clipped coverage ({covered})");
+    assert!(
+        covered > 500,
+        "the test must exercise clipped coverage ({covered})"
+    );
 }
 
 #[test]
 fn one_two_and_eight_threads_give_identical_gbuffers() {
     let eye = DVec3::new(1000.0, 2000.0, 12.0);
-    let camera =
-        PinholeCamera::look_at(eye, eye + DVec3::new(0.3, 1.0, -0.2), DVec3::Z, 55.0, 160, 90).unwrap();
+    let camera = PinholeCamera::look_at(
+        eye,
+        eye + DVec3::new(0.3, 1.0, -0.2),
+        DVec3::Z,
+        55.0,
+        160,
+        90,
+    )
+    .unwrap();
     // Many overlapping, interpenetrating triangles, some crossing the near plane.
     let mut state = 0x9e37_79b9_7f4a_7c15_u64;
     let mut random = || {
@@ -166,12 +203,27 @@ fn one_two_and_eight_threads_give_identical_gbuffers() {
     };
     let tris: Vec<[DVec3; 3]> = (0..400)
         .map(|_| {
-            let centre = eye + DVec3::new(random() * 60.0 - 30.0, random() * 80.0 - 5.0, random() * 20.0 - 14.0);
-            std::array::from_fn(|_| centre + DVec3::new(random() * 16.0 - 8.0, random() * 16.0 - 8.0, random() * 8.0 - 4.0))
+            let centre = eye
+                + DVec3::new(
+                    random() * 60.0 - 30.0,
+                    random() * 80.0 - 5.0,
+                    random() * 20.0 - 14.0,
+                );
+            std::array::from_fn(|_| {
+                centre
+                    + DVec3::new(
+                        random() * 16.0 - 8.0,
+                        random() * 16.0 - 8.0,
+                        random() * 8.0 - 4.0,
+                    )
+            })
         })
         .collect();
     let scene = scene_of(&tris, &camera);
-    let water = WaterPlane { level_m: 0.0, depth_m: 4.0 };
+    let water = WaterPlane {
+        level_m: 0.0,
+        depth_m: 4.0,
+    };
     let render = |threads: usize, offset: Vec2| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -193,7 +245,10 @@ fn sample_offsets_stay_inside_the_pixel() {
     assert_eq!(sample_offsets(1), vec![Vec2::splat(0.5)]);
     let s = sample_offsets(64);
     assert_eq!(s.len(), 64);
-    assert!(s.iter().all(|o| (0.0..1.0).contains(&o.x) && (0.0..1.0).contains(&o.y)));
+    assert!(
+        s.iter()
+            .all(|o| (0.0..1.0).contains(&o.x) && (0.0..1.0).contains(&o.y))
+    );
     // Stratified: every quadrant of the pixel gets about a quarter of the samples.
     for (qx, qy) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
         let n = s

@@ -167,7 +167,11 @@ mod tests {
     #[test]
     fn rays_and_projection_are_inverse() {
         let cam = camera();
-        for pixel in [DVec2::new(0.5, 0.5), DVec2::new(639.5, 12.25), DVec2::new(300.0, 359.9)] {
+        for pixel in [
+            DVec2::new(0.5, 0.5),
+            DVec2::new(639.5, 12.25),
+            DVec2::new(300.0, 359.9),
+        ] {
             let d = cam.ray_direction(pixel);
             let p = cam.position_site() + d * 37.0;
             let (back, _) = cam.project(p).unwrap();

@@ -64,7 +64,15 @@ pub fn scan_convert<P, F>(
             let band_y0 = (band * BAND_ROWS) as i64;
             let band_y1 = band_y0 + (rows.len() / width) as i64 - 1;
             for &index in triangles {
-                draw_in_band(&setups[index as usize], band_y0, band_y1, width, sample_offset, rows, &visit);
+                draw_in_band(
+                    &setups[index as usize],
+                    band_y0,
+                    band_y1,
+                    width,
+                    sample_offset,
+                    rows,
+                    &visit,
+                );
             }
             after_band();
         });

@@ -134,7 +134,11 @@ mod tests {
     #[test]
     fn a_triangle_inside_is_untouched() {
         let planes = ClipPlanes::for_image(100, 100);
-        let t = [vertex(10.0, 10.0, 1.0, 0), vertex(90.0, 10.0, 1.0, 1), vertex(50.0, 80.0, 1.0, 2)];
+        let t = [
+            vertex(10.0, 10.0, 1.0, 0),
+            vertex(90.0, 10.0, 1.0, 1),
+            vertex(50.0, 80.0, 1.0, 2),
+        ];
         let p = clip_triangle(t, &planes);
         assert_eq!(p.as_slice(), &t);
     }
@@ -142,7 +146,11 @@ mod tests {
     #[test]
     fn a_vertex_behind_the_camera_is_cut_at_the_near_plane() {
         let planes = ClipPlanes::for_image(100, 100);
-        let t = [vertex(50.0, 50.0, 1.0, 0), vertex(60.0, 50.0, 1.0, 1), vertex(0.0, 0.0, -1.0, 2)];
+        let t = [
+            vertex(50.0, 50.0, 1.0, 0),
+            vertex(60.0, 50.0, 1.0, 1),
+            vertex(0.0, 0.0, -1.0, 2),
+        ];
         let p = clip_triangle(t, &planes);
         assert_eq!(p.len, 4);
         for v in p.as_slice() {
@@ -155,7 +163,11 @@ mod tests {
     #[test]
     fn a_triangle_entirely_behind_vanishes() {
         let planes = ClipPlanes::for_image(100, 100);
-        let t = [vertex(1.0, 1.0, -1.0, 0), vertex(2.0, 1.0, -2.0, 1), vertex(1.0, 2.0, -0.5, 2)];
+        let t = [
+            vertex(1.0, 1.0, -1.0, 0),
+            vertex(2.0, 1.0, -2.0, 1),
+            vertex(1.0, 2.0, -0.5, 2),
+        ];
         assert_eq!(clip_triangle(t, &planes).len, 0);
     }
 }

@@ -111,7 +111,7 @@ fn resolve_sample(v: &VisSample, scene: &RasterScene) -> GSample {
     let b = v.bary;
     let interpolate3 = |a: &[Vec3]| a[i0] * b.x + a[i1] * b.y + a[i2] * b.z;
     let position = interpolate3(&scene.positions);
-    let face_normal = (scene.positions[i1] - scene.positions[i0])
+    let mut face_normal = (scene.positions[i1] - scene.positions[i0])
         .cross(scene.positions[i2] - scene.positions[i0])
         .normalize_or_zero();
     let mut normal = if triangle.smooth {
@@ -119,9 +119,17 @@ fn resolve_sample(v: &VisSample, scene: &RasterScene) -> GSample {
     } else {
         face_normal
     };
-    // Two-sided: the camera is at the render origin, so −position points at it.
-    if normal.dot(position) > 0.0 {
+    // Two-sided surfaces: the side facing the camera (at the render origin, so −position
+    // points at it) is decided by the *geometric* normal, and the shading normal follows it.
+    // Deciding by the interpolated normal would flip it downward wherever a smooth surface is
+    // seen at a grazing angle, blackening the terrain along every silhouette.
+    if face_normal.dot(position) > 0.0 {
+        face_normal = -face_normal;
         normal = -normal;
+    }
+    if triangle.smooth && normal.dot(face_normal) < 0.0 {
+        // A shading normal on the far side of its own face (bad vertex normals): use the face.
+        normal = face_normal;
     }
     let uv = scene.uvs[i0] * b.x + scene.uvs[i1] * b.y + scene.uvs[i2] * b.z;
     let material = &scene.materials[triangle.material as usize];

@@ -32,7 +32,11 @@ use setup::{FIXED_ONE, TriangleSetup};
 pub use water_plane::WaterPlane;
 
 /// Projects, clips and sets up every triangle of `scene` for one sample offset.
-pub fn setup_triangles(scene: &RasterScene, camera: &PinholeCamera, sample_offset: Vec2) -> Vec<TriangleSetup> {
+pub fn setup_triangles(
+    scene: &RasterScene,
+    camera: &PinholeCamera,
+    sample_offset: Vec2,
+) -> Vec<TriangleSetup> {
     let clip_from_render = camera.clip_from_render().as_dmat3();
     let planes = ClipPlanes::for_image(camera.width(), camera.height());
     let offset = fixed_offset(sample_offset);
@@ -45,7 +49,8 @@ pub fn setup_triangles(scene: &RasterScene, camera: &PinholeCamera, sample_offse
                 let mut bary = Vec3::ZERO;
                 bary[k] = 1.0;
                 ClipVertex {
-                    clip: clip_from_render * scene.positions[triangle.vertices[k] as usize].as_dvec3(),
+                    clip: clip_from_render
+                        * scene.positions[triangle.vertices[k] as usize].as_dvec3(),
                     source_bary: bary,
                 }
             });
@@ -53,7 +58,13 @@ pub fn setup_triangles(scene: &RasterScene, camera: &PinholeCamera, sample_offse
             let v = polygon.as_slice();
             (1..v.len().saturating_sub(1))
                 .filter_map(|k| {
-                    TriangleSetup::new([v[0], v[k], v[k + 1]], index as u32, offset, camera.width(), camera.height())
+                    TriangleSetup::new(
+                        [v[0], v[k], v[k + 1]],
+                        index as u32,
+                        offset,
+                        camera.width(),
+                        camera.height(),
+                    )
                 })
                 .collect()
         })
@@ -101,7 +112,13 @@ pub fn render_gbuffer(
     after_band: &(dyn Fn() + Sync),
 ) -> GBuffer {
     let setups = setup_triangles(scene, camera, sample_offset);
-    let vis = visibility(&setups, camera.width(), camera.height(), sample_offset, after_band);
+    let vis = visibility(
+        &setups,
+        camera.width(),
+        camera.height(),
+        sample_offset,
+        after_band,
+    );
     let mut gbuffer = resolve(&vis, scene, camera.width(), camera.height());
     if let Some(water) = water {
         water_plane::fill_water(&mut gbuffer, camera, sample_offset, water);

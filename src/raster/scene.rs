@@ -29,7 +29,10 @@ pub struct RasterScene {
 
 impl RasterScene {
     /// Flattens placed models (already in the site frame) into render coordinates.
-    pub fn from_models<'a>(models: impl IntoIterator<Item = &'a Model>, camera: &PinholeCamera) -> RasterScene {
+    pub fn from_models<'a>(
+        models: impl IntoIterator<Item = &'a Model>,
+        camera: &PinholeCamera,
+    ) -> RasterScene {
         let mut scene = RasterScene::default();
         for model in models {
             let material_base = scene.materials.len() as u32;
@@ -53,11 +56,13 @@ impl RasterScene {
                     None => scene.colours.extend(std::iter::repeat_n(Vec3::ONE, n)),
                 }
                 let smooth = mesh.normals.is_some();
-                scene.triangles.extend(mesh.triangles.iter().map(|t| RasterTriangle {
-                    vertices: t.map(|i| base + i),
-                    material: material_base + mesh.material as u32,
-                    smooth,
-                }));
+                scene
+                    .triangles
+                    .extend(mesh.triangles.iter().map(|t| RasterTriangle {
+                        vertices: t.map(|i| base + i),
+                        material: material_base + mesh.material as u32,
+                        smooth,
+                    }));
             }
         }
         scene

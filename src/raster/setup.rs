@@ -130,7 +130,11 @@ impl TriangleSetup {
     /// divided by the area is vertex i's barycentric coordinate.
     pub fn edges(&self) -> [Edge; 3] {
         let v = |i: usize| (self.x[i], self.y[i]);
-        [Edge::new(v(1), v(2)), Edge::new(v(2), v(0)), Edge::new(v(0), v(1))]
+        [
+            Edge::new(v(1), v(2)),
+            Edge::new(v(2), v(0)),
+            Edge::new(v(0), v(1)),
+        ]
     }
 }
 
@@ -149,6 +153,9 @@ mod tests {
         assert_eq!(left.bias, 0);
         assert_eq!(top.bias, 0);
         assert_eq!(hypotenuse.bias, -1);
-        assert!(left.at(5 * one, 5 * one) > 0, "interior is on the positive side");
+        assert!(
+            left.at(5 * one, 5 * one) > 0,
+            "interior is on the positive side"
+        );
     }
 }

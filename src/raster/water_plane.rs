@@ -17,7 +17,12 @@ pub struct WaterPlane {
 
 /// Writes water samples into `gbuffer` where the plane is the nearest surface.
 /// `sample_offset` is the sample point inside each pixel (½, ½ = centre).
-pub fn fill_water(gbuffer: &mut GBuffer, camera: &PinholeCamera, sample_offset: Vec2, water: &WaterPlane) {
+pub fn fill_water(
+    gbuffer: &mut GBuffer,
+    camera: &PinholeCamera,
+    sample_offset: Vec2,
+    water: &WaterPlane,
+) {
     let width = gbuffer.width as usize;
     let level_render = water.level_m - camera.position_site().z;
     let forward = camera.forward();
@@ -27,7 +32,10 @@ pub fn fill_water(gbuffer: &mut GBuffer, camera: &PinholeCamera, sample_offset: 
         .enumerate()
         .for_each(|(y, row)| {
             for (x, sample) in row.iter_mut().enumerate() {
-                let pixel = DVec2::new(x as f64 + sample_offset.x as f64, y as f64 + sample_offset.y as f64);
+                let pixel = DVec2::new(
+                    x as f64 + sample_offset.x as f64,
+                    y as f64 + sample_offset.y as f64,
+                );
                 let d = camera.ray_direction(pixel);
                 if d.z >= 0.0 || level_render >= 0.0 {
                     continue;

@@ -1,0 +1,45 @@
+//! Command-line interface: argument parsing (clap), progress bars, messages, exit codes.
+//! No rendering logic lives here; it calls the library's stages in order.
+
+mod render;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "aquatint",
+    version,
+    about = "Shore scenes with physically coloured water (Kaneda et al. 1991, corrected)"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Render a scene file to a PNG image.
+    Render(render::RenderArgs),
+}
+
+/// Parses the command line, runs the command, and maps failure to exit code 1 (clap itself
+/// exits with 2 on a usage error).
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error}");
+            let mut source = error.source();
+            while let Some(cause) = source {
+                eprintln!("  caused by: {cause}");
+                source = cause.source();
+            }
+            ExitCode::FAILURE
+        }
+    }
+}

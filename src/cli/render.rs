@@ -1,0 +1,125 @@
+//! `aquatint render SCENE.toml -o OUT.png`.
+
+use aquatint::composite::tone::to_display;
+use aquatint::output::png::write_png;
+use aquatint::render::{RenderSettings, prepare, progress_total, render};
+use aquatint::scene::load_scene;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// The scene file (TOML; see docs/scene-format.md).
+    scene: PathBuf,
+    /// Where to write the PNG.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Image width in pixels (overrides [output] width).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels (overrides [output] height).
+    #[arg(long)]
+    height: Option<u32>,
+    /// Samples per pixel (overrides [output] samples_per_pixel).
+    #[arg(long)]
+    samples: Option<u32>,
+    /// Worker threads (default: all cores). The image does not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar, no summary, no warnings.
+    #[arg(long)]
+    quiet: bool,
+    /// Report which terms of the model were skipped for this scene, and why.
+    #[arg(long)]
+    explain: bool,
+}
+
+pub fn run(args: RenderArgs) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let scene = load_scene(&args.scene)?;
+    let mut settings = RenderSettings::from_scene(&scene);
+    if let Some(w) = args.width {
+        settings.width = check_side("--width", w)?;
+    }
+    if let Some(h) = args.height {
+        settings.height = check_side("--height", h)?;
+    }
+    if let Some(s) = args.samples {
+        anyhow::ensure!(
+            (1..=1024).contains(&s),
+            "--samples {s}: must lie in [1, 1024]"
+        );
+        settings.samples_per_pixel = s;
+    }
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = args.threads {
+        anyhow::ensure!(t >= 1, "--threads must be at least 1");
+        pool = pool.num_threads(t);
+    }
+    let pool = pool.build()?;
+
+    let prepared = pool.install(|| prepare(&scene, &settings))?;
+    if !args.quiet {
+        for warning in &prepared.warnings {
+            eprintln!("warning: {warning}");
+        }
+    }
+    if args.explain {
+        for note in &prepared.frame.notes {
+            eprintln!("note: {note}");
+        }
+        if prepared.frame.notes.is_empty() {
+            eprintln!("note: every term of the model is evaluated for this scene");
+        }
+    }
+
+    let bar = if args.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let bar = ProgressBar::with_draw_target(
+            Some(progress_total(&settings)),
+            ProgressDrawTarget::stderr(),
+        );
+        bar.set_style(ProgressStyle::with_template(
+            "rendering {bar:40} {percent:>3}% {elapsed_precise} eta {eta}",
+        )?);
+        bar
+    };
+    let render_start = Instant::now();
+    let image = pool.install(|| render(&prepared, &settings, &|| bar.inc(1)));
+    bar.finish_and_clear();
+    let render_time = render_start.elapsed();
+
+    let display = to_display(&image, scene.output.exposure_ev100, scene.output.tone_map);
+    write_png(&args.output, &display)?;
+    if !args.quiet {
+        eprintln!(
+            "wrote {}: {}×{}, {} sample{}/pixel, {} triangles, {:.2} s (load {:.2} s, render {:.2} s)",
+            args.output.display(),
+            settings.width,
+            settings.height,
+            settings.samples_per_pixel,
+            if settings.samples_per_pixel == 1 {
+                ""
+            } else {
+                "s"
+            },
+            prepared.geometry.triangles.len(),
+            start.elapsed().as_secs_f64(),
+            prepared.load_time.as_secs_f64(),
+            render_time.as_secs_f64(),
+        );
+    }
+    Ok(())
+}
+
+fn check_side(flag: &str, v: u32) -> anyhow::Result<u32> {
+    anyhow::ensure!(
+        (1..=aquatint::camera::MAX_IMAGE_SIDE).contains(&v),
+        "{flag} {v}: must lie in [1, 16384]"
+    );
+    Ok(v)
+}

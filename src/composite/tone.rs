@@ -1,0 +1,81 @@
+//! Exposure and tone mapping.
+//!
+//! Exposure follows the photographic saturation-based convention at ISO 100: a luminance of
+//! L_sat = 1.2·2^EV₁₀₀ cd m⁻² maps to 1.0 (a sunny scene is EV 14–15). The filmic curve is
+//! Narkowicz's (2015) fit of the ACES RRT+ODT, applied per channel; it rolls off highlights
+//! such as the sky near the sun instead of clipping them.
+
+use super::{DisplayImage, HdrImage};
+use crate::scene::ToneMap;
+use crate::srgb;
+use rayon::prelude::*;
+
+/// The multiplier that maps radiance (cd m⁻² luminance scale) to exposed, display-linear values.
+pub fn exposure_scale(exposure_ev100: f64) -> f32 {
+    (1.0 / (1.2 * 2f64.powf(exposure_ev100))) as f32
+}
+
+/// The ACES fit; maps [0, ∞) to [0, 1), with f(0) = 0.
+#[inline]
+pub fn aces_filmic(x: f32) -> f32 {
+    let x = x.max(0.0);
+    ((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0)
+}
+
+/// Exposes, tone maps and sRGB-encodes an HDR image.
+pub fn to_display(image: &HdrImage, exposure_ev100: f64, tone_map: ToneMap) -> DisplayImage {
+    let scale = exposure_scale(exposure_ev100);
+    let rgb8 = image
+        .pixels
+        .par_iter()
+        .flat_map_iter(|p| {
+            p.map(|v| {
+                let exposed = v * scale;
+                let display = match tone_map {
+                    ToneMap::Clip => exposed,
+                    ToneMap::Filmic => aces_filmic(exposed),
+                };
+                srgb::encode_u8(display)
+            })
+        })
+        .collect();
+    DisplayImage {
+        width: image.width,
+        height: image.height,
+        rgb8,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn saturation_luminance_maps_to_one() {
+        let ev = 15.0;
+        let l_sat = 1.2 * 2f64.powf(ev);
+        assert!(((l_sat as f32) * exposure_scale(ev) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn filmic_curve_is_monotone_and_bounded() {
+        let mut previous = -1.0;
+        for i in 0..10_000 {
+            let y = aces_filmic(i as f32 * 0.01);
+            assert!(y >= previous && (0.0..=1.0).contains(&y));
+            previous = y;
+        }
+        assert_eq!(aces_filmic(0.0), 0.0);
+    }
+
+    #[test]
+    fn huge_highlights_do_not_wrap_around() {
+        let img = HdrImage {
+            width: 1,
+            height: 1,
+            pixels: vec![[3e8, 0.0, f32::INFINITY]],
+        };
+        let d = to_display(&img, 14.0, ToneMap::Clip);
+        assert_eq!(d.rgb8, vec![255, 0, 255]);
+    }
+}

@@ -1,0 +1,97 @@
+//! The scene file as written: TOML, every table `deny_unknown_fields`, units in the field
+//! names, optional fields as `Option` so that defaults and presets are applied in one place
+//! (`super::validate`). docs/scene-format.md documents every field.
+
+use serde::Deserialize;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    pub output: Option<OutputTable>,
+    pub camera: CameraTable,
+    pub sun: Option<SunTable>,
+    pub sky: Option<SkyTable>,
+    pub water: Option<WaterTable>,
+    pub bottom: Option<BottomTable>,
+    #[serde(default)]
+    pub mesh: Vec<MeshTable>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputTable {
+    pub width: Option<u32>,
+    pub height: Option<u32>,
+    pub samples_per_pixel: Option<u32>,
+    pub exposure_ev100: Option<f64>,
+    pub tone_map: Option<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraTable {
+    pub position_m: [f64; 3],
+    pub look_at_m: [f64; 3],
+    pub up: Option<[f64; 3]>,
+    pub fov_y_deg: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SunTable {
+    pub zenith_deg: Option<f64>,
+    pub azimuth_deg: Option<f64>,
+    pub direct_normal_illuminance_lux: Option<f64>,
+    pub direct_normal_irradiance_w_m2: Option<f64>,
+    pub luminous_efficacy_lm_w: Option<f64>,
+    pub cct_k: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SkyTable {
+    pub model: Option<String>,
+    pub horizontal_illuminance_lux: Option<f64>,
+    pub zenith_luminance_cd_m2: Option<f64>,
+    pub zenith_cct_k: Option<f64>,
+    pub horizon_cct_k: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WaterTable {
+    pub preset: Option<String>,
+    pub level_m: Option<f64>,
+    pub refractive_index: Option<f64>,
+    pub absorption_per_m: Option<[f64; 3]>,
+    pub attenuation_per_m: Option<[f64; 3]>,
+    pub scattering_per_m: Option<[f64; 3]>,
+    pub phase_e_f: Option<f64>,
+    pub phase_e_b: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BottomTable {
+    pub depth_m: Option<f64>,
+    pub albedo: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshTable {
+    pub path: String,
+    pub up_axis: Option<String>,
+    pub translation_m: Option<[f64; 3]>,
+    pub rotation_deg: Option<[f64; 3]>,
+    pub scale: Option<Scale>,
+    pub albedo: Option<[f64; 3]>,
+}
+
+/// A uniform scale factor or one per axis.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(untagged)]
+pub enum Scale {
+    Uniform(f64),
+    PerAxis([f64; 3]),
+}

@@ -1,0 +1,606 @@
+//! The scene: read a TOML file, apply presets and defaults, validate every value, resolve
+//! every path against the scene file's folder. The result is plain data for the later stages;
+//! nothing here decodes meshes or images.
+
+pub mod error;
+pub mod file;
+pub mod locate;
+pub mod presets;
+
+use crate::geometry::transform::{Placement, UpAxis};
+use crate::optics::water::WaterOptics;
+use crate::radiometry::Rgb;
+use crate::sky::cie::CieDistribution;
+use crate::sky::colour::CCT_RANGE_K;
+pub use error::SceneError;
+use file::{Scale, SceneFile};
+use glam::{DVec3, Vec3};
+use std::path::{Path, PathBuf};
+
+/// How linear radiance becomes display values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ToneMap {
+    /// Exposure, then clip at 1 (what a camera sensor does).
+    Clip,
+    /// Exposure, then the ACES filmic curve (Narkowicz 2015 fit): highlights roll off.
+    Filmic,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Output {
+    pub width: u32,
+    pub height: u32,
+    pub samples_per_pixel: u32,
+    /// Photographic exposure at ISO 100; a luminance of 1.2·2^EV cd m⁻² maps to white.
+    pub exposure_ev100: f64,
+    pub tone_map: ToneMap,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct CameraSpec {
+    pub position_m: DVec3,
+    pub look_at_m: DVec3,
+    pub up: DVec3,
+    pub fov_y_deg: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SunSpec {
+    pub zenith_deg: f64,
+    pub azimuth_deg: f64,
+    /// Direct-beam illuminance on a plane facing the sun [lux].
+    pub normal_illuminance_lux: f64,
+    pub cct_k: f64,
+}
+
+/// How bright the sky is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SkyBrightness {
+    HorizontalIlluminanceLux(f64),
+    ZenithLuminanceCdM2(f64),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SkySpec {
+    /// `None` for a black sky.
+    pub distribution: Option<CieDistribution>,
+    pub brightness: SkyBrightness,
+    pub zenith_cct_k: f64,
+    pub horizon_cct_k: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct WaterSpec {
+    pub preset: Option<String>,
+    pub level_m: f64,
+    pub refractive_index: f64,
+    pub absorption_per_m: Rgb,
+    pub scattering_per_m: Rgb,
+    pub phase_e_f: f64,
+    pub phase_e_b: f64,
+}
+
+impl WaterSpec {
+    /// The validated optics (validation already happened when the scene was read).
+    pub fn optics(&self) -> WaterOptics {
+        WaterOptics::new(
+            self.refractive_index,
+            self.absorption_per_m,
+            self.scattering_per_m,
+            self.phase_e_f,
+            self.phase_e_b,
+        )
+        .expect("water was validated when the scene was read")
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct BottomSpec {
+    /// Depth below the water level [m]; may be ∞.
+    pub depth_m: f64,
+    pub albedo: Rgb,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshSpec {
+    /// Resolved against the scene file's folder.
+    pub path: PathBuf,
+    /// `mesh[i]`, for messages.
+    pub field: String,
+    pub up_axis: UpAxis,
+    pub placement: Placement,
+    pub albedo_override: Option<Vec3>,
+}
+
+/// A validated scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    pub source: PathBuf,
+    pub output: Output,
+    pub camera: CameraSpec,
+    pub sun: SunSpec,
+    pub sky: SkySpec,
+    pub water: WaterSpec,
+    pub bottom: BottomSpec,
+    pub meshes: Vec<MeshSpec>,
+}
+
+/// Reads and validates a scene file.
+pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        path: path.to_owned(),
+        line: None,
+        column: None,
+        field: None,
+        message: format!("cannot read the scene file: {e}"),
+    })?;
+    parse_scene(&text, path)
+}
+
+/// Parses and validates scene text; `path` names the file in errors and anchors relative paths.
+pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    let file: SceneFile = toml::from_str(text).map_err(|e| {
+        let (line, column) = e
+            .span()
+            .map(|s| locate::line_column(text, s.start))
+            .map_or((None, None), |(l, c)| (Some(l), Some(c)));
+        SceneError {
+            path: path.to_owned(),
+            line,
+            column,
+            field: None,
+            message: e.message().trim().to_owned(),
+        }
+    })?;
+    Validator { text, path }.scene(file)
+}
+
+struct Validator<'a> {
+    text: &'a str,
+    path: &'a Path,
+}
+
+/// Where a field lives: table, index for `[[arrays]]`, key.
+type FieldRef<'k> = (&'k str, Option<usize>, &'k str);
+
+impl Validator<'_> {
+    fn error(&self, (table, index, key): FieldRef, message: impl Into<String>) -> SceneError {
+        let located = locate::locate(self.text, table, index, Some(key))
+            .or_else(|| locate::locate(self.text, table, index, None));
+        let field = match index {
+            Some(i) => format!("{table}[{i}].{key}"),
+            None => format!("{table}.{key}"),
+        };
+        SceneError {
+            path: self.path.to_owned(),
+            line: located.map(|l| l.0),
+            column: located.map(|l| l.1),
+            field: Some(field),
+            message: message.into(),
+        }
+    }
+
+    fn finite(&self, at: FieldRef, v: f64) -> Result<f64, SceneError> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.error(at, format!("must be a finite number, got {v}")))
+        }
+    }
+
+    fn in_range(&self, at: FieldRef, v: f64, lo: f64, hi: f64) -> Result<f64, SceneError> {
+        if (lo..=hi).contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.error(at, format!("must lie in [{lo}, {hi}], got {v}")))
+        }
+    }
+
+    fn vector(&self, at: FieldRef, v: [f64; 3]) -> Result<DVec3, SceneError> {
+        for c in v {
+            self.finite(at, c)?;
+        }
+        Ok(DVec3::from_array(v))
+    }
+
+    fn rgb_in(&self, at: FieldRef, v: [f64; 3], lo: f64, hi: f64) -> Result<Rgb, SceneError> {
+        for c in v {
+            self.in_range(at, c, lo, hi)?;
+        }
+        Ok(Rgb(v))
+    }
+
+    fn scene(&self, file: SceneFile) -> Result<Scene, SceneError> {
+        let output = self.output(file.output.unwrap_or_default())?;
+        let water = self.water(file.water.unwrap_or_default())?;
+        let camera = self.camera(&file.camera, water.level_m)?;
+        let sun = self.sun(file.sun.unwrap_or_default())?;
+        let sky = self.sky(file.sky.unwrap_or_default())?;
+        let bottom = self.bottom(file.bottom.unwrap_or_default())?;
+        let meshes = file
+            .mesh
+            .iter()
+            .enumerate()
+            .map(|(i, m)| self.mesh(i, m))
+            .collect::<Result<_, _>>()?;
+        Ok(Scene {
+            source: self.path.to_owned(),
+            output,
+            camera,
+            sun,
+            sky,
+            water,
+            bottom,
+            meshes,
+        })
+    }
+
+    fn output(&self, t: file::OutputTable) -> Result<Output, SceneError> {
+        let side = |key, v: Option<u32>, default| {
+            let v = v.unwrap_or(default);
+            if (1..=crate::camera::MAX_IMAGE_SIDE).contains(&v) {
+                Ok(v)
+            } else {
+                Err(self.error(
+                    ("output", None, key),
+                    format!("must lie in [1, 16384], got {v}"),
+                ))
+            }
+        };
+        let samples = t.samples_per_pixel.unwrap_or(4);
+        if !(1..=1024).contains(&samples) {
+            return Err(self.error(
+                ("output", None, "samples_per_pixel"),
+                format!("must lie in [1, 1024], got {samples}"),
+            ));
+        }
+        let tone_map = match t.tone_map.as_deref().unwrap_or("filmic") {
+            "clip" => ToneMap::Clip,
+            "filmic" => ToneMap::Filmic,
+            other => {
+                return Err(self.error(
+                    ("output", None, "tone_map"),
+                    format!("unknown tone map \"{other}\"; expected \"clip\" or \"filmic\""),
+                ));
+            }
+        };
+        Ok(Output {
+            width: side("width", t.width, 1280)?,
+            height: side("height", t.height, 720)?,
+            samples_per_pixel: samples,
+            exposure_ev100: self.in_range(
+                ("output", None, "exposure_ev100"),
+                t.exposure_ev100.unwrap_or(14.0),
+                -10.0,
+                30.0,
+            )?,
+            tone_map,
+        })
+    }
+
+    fn camera(&self, t: &file::CameraTable, water_level_m: f64) -> Result<CameraSpec, SceneError> {
+        let position_m = self.vector(("camera", None, "position_m"), t.position_m)?;
+        let look_at_m = self.vector(("camera", None, "look_at_m"), t.look_at_m)?;
+        let up = self.vector(("camera", None, "up"), t.up.unwrap_or([0.0, 0.0, 1.0]))?;
+        let fov_y_deg = t.fov_y_deg.unwrap_or(45.0);
+        if !(fov_y_deg > 0.0 && fov_y_deg <= 179.0) {
+            return Err(self.error(
+                ("camera", None, "fov_y_deg"),
+                format!("must lie in (0, 179], got {fov_y_deg}"),
+            ));
+        }
+        if position_m.z <= water_level_m {
+            return Err(self.error(
+                ("camera", None, "position_m"),
+                format!(
+                    "the camera (z = {} m) must be above the water level (water.level_m = {} m): underwater views are not supported",
+                    position_m.z, water_level_m
+                ),
+            ));
+        }
+        let forward = look_at_m - position_m;
+        if forward.length() < 1e-9 {
+            return Err(self.error(("camera", None, "look_at_m"), "coincides with position_m"));
+        }
+        if forward.normalize().cross(up).length() < 1e-9 {
+            return Err(self.error(
+                ("camera", None, "up"),
+                "is parallel to the viewing direction (or zero)",
+            ));
+        }
+        Ok(CameraSpec {
+            position_m,
+            look_at_m,
+            up,
+            fov_y_deg,
+        })
+    }
+
+    fn sun(&self, t: file::SunTable) -> Result<SunSpec, SceneError> {
+        let at = |key| ("sun", None, key);
+        let zenith_deg =
+            self.in_range(at("zenith_deg"), t.zenith_deg.unwrap_or(45.0), 0.0, 180.0)?;
+        let azimuth_deg = self.finite(at("azimuth_deg"), t.azimuth_deg.unwrap_or(180.0))?;
+        let normal_illuminance_lux = match (
+            t.direct_normal_illuminance_lux,
+            t.direct_normal_irradiance_w_m2,
+        ) {
+            (Some(_), Some(_)) => {
+                return Err(self.error(
+                    at("direct_normal_irradiance_w_m2"),
+                    "give either direct_normal_illuminance_lux or direct_normal_irradiance_w_m2, not both",
+                ));
+            }
+            (Some(lux), None) => {
+                self.in_range(at("direct_normal_illuminance_lux"), lux, 0.0, 2e5)?
+            }
+            (None, Some(w)) => {
+                let w = self.in_range(at("direct_normal_irradiance_w_m2"), w, 0.0, 1500.0)?;
+                let efficacy = self.in_range(
+                    at("luminous_efficacy_lm_w"),
+                    t.luminous_efficacy_lm_w.unwrap_or(95.0),
+                    50.0,
+                    200.0,
+                )?;
+                w * efficacy
+            }
+            (None, None) => 90_000.0,
+        };
+        if t.luminous_efficacy_lm_w.is_some() && t.direct_normal_irradiance_w_m2.is_none() {
+            return Err(self.error(
+                at("luminous_efficacy_lm_w"),
+                "applies only with direct_normal_irradiance_w_m2",
+            ));
+        }
+        let cct_k = self.in_range(
+            at("cct_k"),
+            t.cct_k.unwrap_or(5800.0),
+            *CCT_RANGE_K.start(),
+            *CCT_RANGE_K.end(),
+        )?;
+        Ok(SunSpec {
+            zenith_deg,
+            azimuth_deg,
+            normal_illuminance_lux,
+            cct_k,
+        })
+    }
+
+    fn sky(&self, t: file::SkyTable) -> Result<SkySpec, SceneError> {
+        let at = |key| ("sky", None, key);
+        let model = t.model.as_deref().unwrap_or("cie-clear");
+        let distribution = match model {
+            "black" => None,
+            "cie-clear" => Some(CieDistribution::Clear),
+            "cie-overcast" => Some(CieDistribution::Overcast),
+            other => {
+                let general = other
+                    .strip_prefix("cie-")
+                    .and_then(|n| n.parse::<u8>().ok())
+                    .and_then(CieDistribution::general);
+                Some(general.ok_or_else(|| {
+                    self.error(
+                        at("model"),
+                        format!("unknown sky \"{other}\"; expected \"black\", \"cie-clear\", \"cie-overcast\" or \"cie-1\" … \"cie-15\""),
+                    )
+                })?)
+            }
+        };
+        let overcast = matches!(distribution, Some(CieDistribution::Overcast))
+            || matches!(distribution, Some(CieDistribution::General { sky_type, .. }) if sky_type <= 5);
+        let brightness = match (t.horizontal_illuminance_lux, t.zenith_luminance_cd_m2) {
+            (Some(_), Some(_)) => {
+                return Err(self.error(
+                    at("zenith_luminance_cd_m2"),
+                    "give either horizontal_illuminance_lux or zenith_luminance_cd_m2, not both",
+                ));
+            }
+            (Some(e), None) => SkyBrightness::HorizontalIlluminanceLux(self.in_range(
+                at("horizontal_illuminance_lux"),
+                e,
+                0.0,
+                2e5,
+            )?),
+            (None, Some(l)) => SkyBrightness::ZenithLuminanceCdM2(self.in_range(
+                at("zenith_luminance_cd_m2"),
+                l,
+                0.0,
+                1e5,
+            )?),
+            (None, None) => {
+                SkyBrightness::HorizontalIlluminanceLux(if overcast { 20_000.0 } else { 15_000.0 })
+            }
+        };
+        let (zenith_default, horizon_default) = if overcast {
+            (6500.0, 6500.0)
+        } else {
+            (20_000.0, 8_000.0)
+        };
+        let cct = |key, v: Option<f64>, default| {
+            self.in_range(
+                at(key),
+                v.unwrap_or(default),
+                *CCT_RANGE_K.start(),
+                *CCT_RANGE_K.end(),
+            )
+        };
+        Ok(SkySpec {
+            distribution,
+            brightness,
+            zenith_cct_k: cct("zenith_cct_k", t.zenith_cct_k, zenith_default)?,
+            horizon_cct_k: cct("horizon_cct_k", t.horizon_cct_k, horizon_default)?,
+        })
+    }
+
+    fn water(&self, t: file::WaterTable) -> Result<WaterSpec, SceneError> {
+        let at = |key| ("water", None, key);
+        let preset_name = t
+            .preset
+            .clone()
+            .unwrap_or_else(|| "kaneda-fine-day".to_owned());
+        let preset = presets::water_preset(&preset_name).ok_or_else(|| {
+            let known: Vec<&str> = presets::WATER_PRESETS.iter().map(|p| p.name).collect();
+            self.error(
+                at("preset"),
+                format!(
+                    "unknown water preset \"{preset_name}\"; known: {}",
+                    known.join(", ")
+                ),
+            )
+        })?;
+        let level_m = self.finite(at("level_m"), t.level_m.unwrap_or(0.0))?;
+        let refractive_index = self.in_range(
+            at("refractive_index"),
+            t.refractive_index.unwrap_or(preset.refractive_index),
+            1.0,
+            2.0,
+        )?;
+        let scattering = self.rgb_in(
+            at("scattering_per_m"),
+            t.scattering_per_m.unwrap_or(preset.scattering_per_m),
+            0.0,
+            1e3,
+        )?;
+        let absorption = match (t.absorption_per_m, t.attenuation_per_m) {
+            (Some(_), Some(_)) => {
+                return Err(self.error(
+                    at("attenuation_per_m"),
+                    "give either absorption_per_m or attenuation_per_m (c = a + b), not both",
+                ));
+            }
+            (Some(a), None) => self.rgb_in(at("absorption_per_m"), a, 0.0, 1e3)?,
+            (None, Some(c)) => {
+                let c = self.rgb_in(at("attenuation_per_m"), c, 0.0, 1e3)?;
+                c.zip(scattering, |c, b| c - b)
+            }
+            (None, None) => Rgb(preset.absorption_per_m),
+        };
+        let phase_e_f = t.phase_e_f.unwrap_or(preset.phase_e_f);
+        let phase_e_b = t.phase_e_b.unwrap_or(preset.phase_e_b);
+        for (key, v) in [("phase_e_f", phase_e_f), ("phase_e_b", phase_e_b)] {
+            if !(0.0..1.0).contains(&v) {
+                return Err(self.error(at(key), format!("must lie in [0, 1) (the Beardsley–Zaneveld integral diverges at 1), got {v}")));
+            }
+        }
+        if let Err(e) = WaterOptics::new(
+            refractive_index,
+            absorption,
+            scattering,
+            phase_e_f,
+            phase_e_b,
+        ) {
+            let key = if t.attenuation_per_m.is_some() {
+                "attenuation_per_m"
+            } else {
+                "absorption_per_m"
+            };
+            let hint = if t.attenuation_per_m.is_some() {
+                " (absorption = attenuation − scattering)"
+            } else {
+                ""
+            };
+            return Err(self.error(at(key), format!("{e}{hint}")));
+        }
+        Ok(WaterSpec {
+            preset: Some(preset_name),
+            level_m,
+            refractive_index,
+            absorption_per_m: absorption,
+            scattering_per_m: scattering,
+            phase_e_f,
+            phase_e_b,
+        })
+    }
+
+    fn bottom(&self, t: file::BottomTable) -> Result<BottomSpec, SceneError> {
+        let at = |key| ("bottom", None, key);
+        let depth_m = t.depth_m.unwrap_or(8.0);
+        if depth_m.is_nan() || depth_m < 0.0 {
+            return Err(self.error(
+                at("depth_m"),
+                format!("must be ≥ 0 (or inf), got {depth_m}"),
+            ));
+        }
+        Ok(BottomSpec {
+            depth_m,
+            albedo: self.rgb_in(
+                at("albedo"),
+                t.albedo.unwrap_or([0.10, 0.075, 0.05]),
+                0.0,
+                1.0,
+            )?,
+        })
+    }
+
+    fn mesh(&self, i: usize, t: &file::MeshTable) -> Result<MeshSpec, SceneError> {
+        let at = |key| ("mesh", Some(i), key);
+        let base = self.path.parent().unwrap_or(Path::new("."));
+        let path = base.join(&t.path);
+        if !path.is_file() {
+            return Err(self.error(
+                at("path"),
+                format!("mesh file {} does not exist", path.display()),
+            ));
+        }
+        let extension = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        let is_gltf = matches!(extension.as_deref(), Some("gltf" | "glb"));
+        if !is_gltf && extension.as_deref() != Some("obj") {
+            return Err(self.error(
+                at("path"),
+                format!(
+                    "{}: unsupported mesh format; expected .obj, .gltf or .glb",
+                    path.display()
+                ),
+            ));
+        }
+        let up_axis =
+            match (t.up_axis.as_deref(), is_gltf) {
+                (None, _) => UpAxis::Z,
+                (Some(_), true) => return Err(self.error(
+                    at("up_axis"),
+                    "glTF is always +Y up and converted automatically; up_axis applies to OBJ only",
+                )),
+                (Some("z"), false) => UpAxis::Z,
+                (Some("y"), false) => UpAxis::Y,
+                (Some(other), false) => {
+                    return Err(self.error(
+                        at("up_axis"),
+                        format!("expected \"z\" or \"y\", got \"{other}\""),
+                    ));
+                }
+            };
+        let scale = match t.scale.unwrap_or(Scale::Uniform(1.0)) {
+            Scale::Uniform(s) => DVec3::splat(s),
+            Scale::PerAxis(s) => DVec3::from_array(s),
+        };
+        if !scale.is_finite() || scale.to_array().contains(&0.0) {
+            return Err(self.error(
+                at("scale"),
+                format!("must be finite and non-zero, got {scale}"),
+            ));
+        }
+        let albedo_override = t
+            .albedo
+            .map(|a| {
+                self.rgb_in(at("albedo"), a, 0.0, 1.0)
+                    .map(|c| Vec3::from_array(c.to_f32()))
+            })
+            .transpose()?;
+        Ok(MeshSpec {
+            path,
+            field: format!("mesh[{i}]"),
+            up_axis,
+            placement: Placement {
+                translation_m: self
+                    .vector(at("translation_m"), t.translation_m.unwrap_or([0.0; 3]))?,
+                rotation_deg: self
+                    .vector(at("rotation_deg"), t.rotation_deg.unwrap_or([0.0; 3]))?,
+                scale,
+            },
+            albedo_override,
+        })
+    }
+}

@@ -1,0 +1,61 @@
+//! The per-sample integrator: asks optics and sky for the radiance each G-buffer sample sends
+//! toward the camera. Linear RGB, no clamping (the sun's reflection is ~10⁵ × the sky).
+
+pub mod frame;
+pub mod surface;
+pub mod water;
+
+use crate::camera::PinholeCamera;
+use crate::radiometry::Rgb;
+use crate::raster::gbuffer::{GBuffer, SurfaceKind};
+pub use frame::FrameLighting;
+use glam::{DVec2, Vec2};
+use rayon::prelude::*;
+
+/// Adds `weight` × the radiance of every sample of `gbuffer` into `accumulator` (row-major,
+/// one RGB per pixel). Rows are shaded in parallel; each pixel is written by one thread.
+/// `sample_offset` is where in each pixel the G-buffer was sampled; sky samples need it to
+/// find their ray.
+pub fn shade_into(
+    gbuffer: &GBuffer,
+    camera: &PinholeCamera,
+    sample_offset: Vec2,
+    frame: &FrameLighting,
+    weight: f32,
+    accumulator: &mut [[f32; 3]],
+) {
+    let width = gbuffer.width as usize;
+    accumulator
+        .par_chunks_mut(width)
+        .zip(gbuffer.samples.par_chunks(width))
+        .enumerate()
+        .for_each(|(y, (out_row, samples))| {
+            for (x, (out, g)) in out_row.iter_mut().zip(samples).enumerate() {
+                let view = g.position.as_dvec3().normalize_or_zero();
+                let radiance = match g.kind {
+                    SurfaceKind::Sky => None,
+                    SurfaceKind::Opaque => Some(surface::lambertian_radiance(
+                        frame,
+                        g.normal.as_dvec3(),
+                        Rgb(g.albedo.as_dvec3().to_array()),
+                    )),
+                    SurfaceKind::Water => Some(water::water_radiance(
+                        frame,
+                        view,
+                        g.normal.as_dvec3(),
+                        g.water_depth_m as f64,
+                    )),
+                };
+                let radiance = radiance.unwrap_or_else(|| {
+                    let pixel = DVec2::new(
+                        x as f64 + sample_offset.x as f64,
+                        y as f64 + sample_offset.y as f64,
+                    );
+                    frame.environment(camera.ray_direction(pixel))
+                });
+                for (o, v) in out.iter_mut().zip(radiance.rgb().to_f32()) {
+                    *o += weight * v;
+                }
+            }
+        });
+}

@@ -1,0 +1,96 @@
+//! The `aquatint` command as a user runs it.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn aquatint() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_aquatint"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("cli-tests")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn render_writes_a_png_of_the_requested_size_and_a_summary() {
+    let dir = scratch("render");
+    let out = dir.join("lake.png");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/lake.toml");
+    let result = aquatint()
+        .args(["render"])
+        .arg(&scene)
+        .arg("-o")
+        .arg(&out)
+        .args([
+            "--width",
+            "96",
+            "--height",
+            "54",
+            "--samples",
+            "1",
+            "--threads",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(result.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("96×54") && stderr.contains("1 sample/pixel"),
+        "{stderr}"
+    );
+    let image = image::open(&out).unwrap();
+    assert_eq!((image.width(), image.height()), (96, 54));
+    // Nothing but the PNG: the temporary file was renamed, not left behind.
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+}
+
+#[test]
+fn a_bad_scene_fails_with_the_file_and_line_and_writes_nothing() {
+    let dir = scratch("bad");
+    let scene = dir.join("bad.toml");
+    std::fs::write(
+        &scene,
+        "[camera]\nposition_m = [0.0, 0.0, 2.0]\nlook_at_m = [0.0, 9.0, 0.0]\nfov_y_deg = 500.0\n",
+    )
+    .unwrap();
+    let out = dir.join("never.png");
+    let result = aquatint()
+        .arg("render")
+        .arg(&scene)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(result.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(stderr.contains("bad.toml:4:"), "{stderr}");
+    assert!(stderr.contains("camera.fov_y_deg"), "{stderr}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn quiet_prints_nothing_on_success() {
+    let dir = scratch("quiet");
+    let scene = dir.join("water.toml");
+    std::fs::write(
+        &scene,
+        "[camera]\nposition_m = [0.0, 0.0, 2.0]\nlook_at_m = [0.0, 50.0, 0.0]\n",
+    )
+    .unwrap();
+    let result = aquatint()
+        .arg("render")
+        .arg(&scene)
+        .arg("-o")
+        .arg(dir.join("w.png"))
+        .args(["--width", "32", "--height", "18", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(result.status.success());
+    assert!(result.stderr.is_empty() && result.stdout.is_empty());
+}

@@ -1,0 +1,178 @@
+//! End to end: the default scene through every stage, at small sizes.
+
+use aquatint::composite::HdrImage;
+use aquatint::raster::gbuffer::SurfaceKind;
+use aquatint::raster::{render_gbuffer, sample_offsets};
+use aquatint::render::{RenderSettings, prepare, render};
+use aquatint::scene::{Scene, parse_scene};
+use std::path::{Path, PathBuf};
+
+fn default_scene_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/lake.toml")
+}
+
+/// The default scene with some lines replaced (`key = …` lines whose key matches).
+fn default_scene_with(replacements: &[(&str, &str)]) -> Scene {
+    let path = default_scene_path();
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    for (key, line) in replacements {
+        let old = text
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{key} =")))
+            .unwrap_or_else(|| panic!("no `{key}` in lake.toml"))
+            .to_owned();
+        text = text.replace(&old, line);
+    }
+    parse_scene(&text, &path).unwrap()
+}
+
+const SMALL: RenderSettings = RenderSettings {
+    width: 160,
+    height: 90,
+    samples_per_pixel: 1,
+};
+
+/// The linear image and, per pixel, whether the pixel centre sees water.
+fn render_with_water_mask(scene: &Scene) -> (HdrImage, Vec<bool>) {
+    let prepared = prepare(scene, &SMALL).unwrap();
+    let image = render(&prepared, &SMALL, &|| {});
+    let gbuffer = render_gbuffer(
+        &prepared.geometry,
+        &prepared.camera,
+        sample_offsets(1)[0],
+        Some(&prepared.water),
+        &|| {},
+    );
+    let water = gbuffer
+        .samples
+        .iter()
+        .map(|s| s.kind == SurfaceKind::Water)
+        .collect();
+    (image, water)
+}
+
+fn mean_over(image: &HdrImage, mask: &[bool]) -> [f64; 3] {
+    let mut sum = [0.0; 3];
+    let mut n = 0usize;
+    for (p, &m) in image.pixels.iter().zip(mask) {
+        if m {
+            for c in 0..3 {
+                sum[c] += p[c] as f64;
+            }
+            n += 1;
+        }
+    }
+    assert!(n > 0, "no water in the image");
+    sum.map(|s| s / n as f64)
+}
+
+#[test]
+fn the_default_scene_shows_blue_water_shore_and_sky() {
+    let scene = aquatint::scene::load_scene(&default_scene_path()).unwrap();
+    let (image, water) = render_with_water_mask(&scene);
+    let water_share = water.iter().filter(|&&w| w).count() as f64 / water.len() as f64;
+    assert!(
+        (0.2..0.8).contains(&water_share),
+        "water covers {water_share:.2} of the image"
+    );
+    let bluer = image
+        .pixels
+        .iter()
+        .zip(&water)
+        .filter(|(p, w)| **w && p[2] > p[0])
+        .count();
+    let total = water.iter().filter(|&&w| w).count();
+    assert!(
+        bluer as f64 >= 0.99 * total as f64,
+        "{bluer} of {total} water pixels are bluer than red"
+    );
+    assert!(
+        image
+            .pixels
+            .iter()
+            .all(|p| p.iter().all(|v| v.is_finite() && *v >= 0.0))
+    );
+}
+
+#[test]
+fn deeper_water_is_darker_in_green_and_blue_under_a_cloudy_sky() {
+    // The paper's Fig. 5 (b)/(c): same water, same camera, overcast sky, 1 m against 8 m.
+    let cloudy = [
+        ("model", "model = \"cie-overcast\""),
+        (
+            "direct_normal_illuminance_lux",
+            "direct_normal_illuminance_lux = 0.0",
+        ),
+        (
+            "horizontal_illuminance_lux",
+            "horizontal_illuminance_lux = 20000.0",
+        ),
+        ("zenith_cct_k", "zenith_cct_k = 6500.0"),
+        ("horizon_cct_k", "horizon_cct_k = 6500.0"),
+    ];
+    let at_depth = |d: &str| {
+        let line = format!("depth_m = {d}");
+        let mut replacements = cloudy.to_vec();
+        replacements.push(("depth_m", &line));
+        let (image, water) = render_with_water_mask(&default_scene_with(&replacements));
+        mean_over(&image, &water)
+    };
+    let shallow = at_depth("1.0");
+    let deep = at_depth("8.0");
+    assert!(
+        deep[1] < shallow[1],
+        "green: 8 m {} vs 1 m {}",
+        deep[1],
+        shallow[1]
+    );
+    assert!(
+        deep[2] < shallow[2],
+        "blue: 8 m {} vs 1 m {}",
+        deep[2],
+        shallow[2]
+    );
+}
+
+#[test]
+fn the_image_does_not_depend_on_the_thread_count() {
+    let scene = aquatint::scene::load_scene(&default_scene_path()).unwrap();
+    let settings = RenderSettings {
+        samples_per_pixel: 2,
+        ..SMALL
+    };
+    let prepared = prepare(&scene, &settings).unwrap();
+    let with_threads = |n: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+            .install(|| render(&prepared, &settings, &|| {}))
+    };
+    let one = with_threads(1);
+    let bits = |img: &HdrImage| {
+        img.pixels
+            .iter()
+            .flat_map(|p| p.map(f32::to_bits))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(bits(&one), bits(&with_threads(2)));
+    assert_eq!(bits(&one), bits(&with_threads(8)));
+}
+
+#[test]
+fn progress_is_reported_for_every_band_of_every_pass() {
+    let scene = aquatint::scene::load_scene(&default_scene_path()).unwrap();
+    let settings = RenderSettings {
+        samples_per_pixel: 3,
+        ..SMALL
+    };
+    let prepared = prepare(&scene, &settings).unwrap();
+    let count = std::sync::atomic::AtomicU64::new(0);
+    render(&prepared, &settings, &|| {
+        count.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    });
+    assert_eq!(
+        count.into_inner(),
+        aquatint::render::progress_total(&settings)
+    );
+}

@@ -1,0 +1,161 @@
+//! Scene files: defaults, presets, and errors that name the file, line and field.
+
+use aquatint::scene::{SceneError, ToneMap, load_scene, parse_scene};
+use std::path::{Path, PathBuf};
+
+fn scratch_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("scene-tests")
+        .join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const MINIMAL: &str = "[camera]\nposition_m = [0.0, 0.0, 3.0]\nlook_at_m = [0.0, 100.0, 0.0]\n";
+
+fn parse(text: &str) -> Result<aquatint::scene::Scene, SceneError> {
+    parse_scene(text, Path::new("/sites/bay/scene.toml"))
+}
+
+#[test]
+fn a_minimal_scene_gets_documented_defaults() {
+    let scene = parse(MINIMAL).unwrap();
+    assert_eq!((scene.output.width, scene.output.height), (1280, 720));
+    assert_eq!(scene.output.samples_per_pixel, 4);
+    assert_eq!(scene.output.tone_map, ToneMap::Filmic);
+    assert_eq!(scene.camera.fov_y_deg, 45.0);
+    assert_eq!(scene.water.preset.as_deref(), Some("kaneda-fine-day"));
+    assert_eq!(scene.water.refractive_index, 1.333);
+    assert_eq!(scene.bottom.depth_m, 8.0);
+    assert!(scene.meshes.is_empty());
+}
+
+#[test]
+fn an_unknown_key_names_file_line_and_key() {
+    let text = format!("{MINIMAL}fov_deg = 40.0\n");
+    let e = parse(&text).unwrap_err();
+    let message = e.to_string();
+    assert!(message.starts_with("/sites/bay/scene.toml:4:"), "{message}");
+    assert!(message.contains("fov_deg"), "{message}");
+    assert_eq!(e.line, Some(4));
+}
+
+#[test]
+fn a_wrong_type_names_file_and_line() {
+    let text = "[camera]\nposition_m = [0.0, 0.0, 3.0]\nlook_at_m = \"north\"\n";
+    let e = parse(text).unwrap_err();
+    assert_eq!(e.line, Some(3), "{e}");
+    assert!(e.to_string().contains("scene.toml:3:"), "{e}");
+}
+
+#[test]
+fn a_missing_mesh_file_names_the_scene_the_field_and_the_path() {
+    let dir = scratch_dir("missing-mesh");
+    let scene = dir.join("scene.toml");
+    std::fs::write(
+        &scene,
+        format!("{MINIMAL}\n[[mesh]]\npath = \"meshes/pier.gltf\"\n"),
+    )
+    .unwrap();
+    let e = load_scene(&scene).unwrap_err();
+    let message = e.to_string();
+    assert!(message.contains(&scene.display().to_string()), "{message}");
+    assert!(message.contains("mesh[0].path"), "{message}");
+    assert!(message.contains("pier.gltf"), "{message}");
+    assert_eq!(e.line, Some(6), "{message}");
+}
+
+#[test]
+fn relative_mesh_paths_resolve_against_the_scene_folder() {
+    let dir = scratch_dir("relative");
+    std::fs::create_dir_all(dir.join("m")).unwrap();
+    std::fs::write(dir.join("m/a.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let scene = dir.join("scene.toml");
+    std::fs::write(
+        &scene,
+        format!("{MINIMAL}[[mesh]]\npath = \"m/a.obj\"\nscale = [1.0, 2.0, 3.0]\n"),
+    )
+    .unwrap();
+    let s = load_scene(&scene).unwrap();
+    assert_eq!(s.meshes[0].path, dir.join("m/a.obj"));
+    assert_eq!(s.meshes[0].placement.scale.to_array(), [1.0, 2.0, 3.0]);
+}
+
+#[test]
+fn out_of_range_values_name_the_field_and_its_line() {
+    let cases = [
+        (
+            "[camera]\nposition_m = [0.0, 0.0, 3.0]\nlook_at_m = [0.0, 1.0, 0.0]\nfov_y_deg = 0.0\n",
+            "camera.fov_y_deg",
+            4,
+        ),
+        (
+            &format!("{MINIMAL}[water]\nphase_e_f = 1.0\n"),
+            "water.phase_e_f",
+            5,
+        ),
+        (
+            &format!("{MINIMAL}[water]\nattenuation_per_m = [0.1, 0.1, 0.01]\n"),
+            "water.attenuation_per_m",
+            5,
+        ),
+        (
+            &format!("{MINIMAL}[water]\npreset = \"bathwater\"\n"),
+            "water.preset",
+            5,
+        ),
+        (
+            &format!("{MINIMAL}[sky]\nmodel = \"cie-16\"\n"),
+            "sky.model",
+            5,
+        ),
+        (
+            &format!("{MINIMAL}[bottom]\nalbedo = [0.1, 1.5, 0.1]\n"),
+            "bottom.albedo",
+            5,
+        ),
+        (
+            &format!("{MINIMAL}[water]\nlevel_m = 5.0\n"),
+            "camera.position_m",
+            2,
+        ),
+        (
+            &format!(
+                "{MINIMAL}[sun]\ndirect_normal_illuminance_lux = 1e5\ndirect_normal_irradiance_w_m2 = 900.0\n"
+            ),
+            "sun.direct_normal_irradiance_w_m2",
+            6,
+        ),
+    ];
+    for (text, field, line) in cases {
+        let e = parse(text).unwrap_err();
+        assert_eq!(e.field.as_deref(), Some(field), "{e}");
+        assert_eq!(e.line, Some(line), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with(&format!("/sites/bay/scene.toml:{line}:")),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn attenuation_gives_absorption_by_subtraction() {
+    let text = format!(
+        "{MINIMAL}[water]\nscattering_per_m = [0.1, 0.2, 0.3]\nattenuation_per_m = [0.5, 0.5, 0.5]\n"
+    );
+    let s = parse(&text).unwrap();
+    let a = s.water.absorption_per_m.0;
+    assert!((a[0] - 0.4).abs() < 1e-12 && (a[2] - 0.2).abs() < 1e-12);
+}
+
+#[test]
+fn the_shipped_scenes_parse() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    for entry in std::fs::read_dir(root).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+}
