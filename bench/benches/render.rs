@@ -1,1 +1,56 @@
-fn main() {}
+//! Frame-time benchmarks of the default scene (docs/performance.md). Not run in CI.
+//!
+//!   cargo bench -p aquatint-bench --bench render
+
+use aquatint::raster::{render_gbuffer, sample_offsets};
+use aquatint::render::{RenderSettings, prepare, render};
+use aquatint::scene::load_scene;
+use aquatint::shade::shade_into;
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::path::Path;
+use std::time::Duration;
+
+fn default_scene() -> aquatint::scene::Scene {
+    load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/lake.toml")).unwrap()
+}
+
+fn frame(c: &mut Criterion) {
+    let scene = default_scene();
+    let settings = RenderSettings {
+        width: 1920,
+        height: 1080,
+        samples_per_pixel: 4,
+    };
+    let prepared = prepare(&scene, &settings).unwrap();
+    let mut group = c.benchmark_group("default scene 1920x1080");
+    group.sample_size(10).measurement_time(Duration::from_secs(20));
+    group.bench_function("frame, 4 samples per pixel", |b| {
+        b.iter(|| render(&prepared, &settings, &|| {}))
+    });
+    let offset = sample_offsets(1)[0];
+    group.bench_function("raster pass (one sample per pixel)", |b| {
+        b.iter(|| render_gbuffer(&prepared.geometry, &prepared.camera, offset, Some(&prepared.water), &|| {}))
+    });
+    let gbuffer = render_gbuffer(&prepared.geometry, &prepared.camera, offset, Some(&prepared.water), &|| {});
+    let mut accumulator = vec![[0.0f32; 3]; (settings.width * settings.height) as usize];
+    group.bench_function("shade pass (one sample per pixel)", |b| {
+        b.iter(|| shade_into(&gbuffer, &prepared.camera, offset, &prepared.frame, 1.0, &mut accumulator))
+    });
+    group.finish();
+}
+
+fn setup(c: &mut Criterion) {
+    let scene = default_scene();
+    let settings = RenderSettings {
+        width: 1920,
+        height: 1080,
+        samples_per_pixel: 4,
+    };
+    let mut group = c.benchmark_group("default scene setup");
+    group.sample_size(10);
+    group.bench_function("load meshes and per-frame lighting", |b| b.iter(|| prepare(&scene, &settings).unwrap()));
+    group.finish();
+}
+
+criterion_group!(benches, frame, setup);
+criterion_main!(benches);
