@@ -23,18 +23,43 @@ fn frame(c: &mut Criterion) {
     };
     let prepared = prepare(&scene, &settings).unwrap();
     let mut group = c.benchmark_group("default scene 1920x1080");
-    group.sample_size(10).measurement_time(Duration::from_secs(20));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(20));
     group.bench_function("frame, 4 samples per pixel", |b| {
         b.iter(|| render(&prepared, &settings, &|| {}))
     });
     let offset = sample_offsets(1)[0];
     group.bench_function("raster pass (one sample per pixel)", |b| {
-        b.iter(|| render_gbuffer(&prepared.geometry, &prepared.camera, offset, Some(&prepared.water), &|| {}))
+        b.iter(|| {
+            render_gbuffer(
+                &prepared.geometry,
+                &prepared.camera,
+                offset,
+                Some(&prepared.water),
+                &|| {},
+            )
+        })
     });
-    let gbuffer = render_gbuffer(&prepared.geometry, &prepared.camera, offset, Some(&prepared.water), &|| {});
+    let gbuffer = render_gbuffer(
+        &prepared.geometry,
+        &prepared.camera,
+        offset,
+        Some(&prepared.water),
+        &|| {},
+    );
     let mut accumulator = vec![[0.0f32; 3]; (settings.width * settings.height) as usize];
     group.bench_function("shade pass (one sample per pixel)", |b| {
-        b.iter(|| shade_into(&gbuffer, &prepared.camera, offset, &prepared.frame, 1.0, &mut accumulator))
+        b.iter(|| {
+            shade_into(
+                &gbuffer,
+                &prepared.camera,
+                offset,
+                &prepared.frame,
+                1.0,
+                &mut accumulator,
+            )
+        })
     });
     group.finish();
 }
@@ -48,7 +73,9 @@ fn setup(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("default scene setup");
     group.sample_size(10);
-    group.bench_function("load meshes and per-frame lighting", |b| b.iter(|| prepare(&scene, &settings).unwrap()));
+    group.bench_function("load meshes and per-frame lighting", |b| {
+        b.iter(|| prepare(&scene, &settings).unwrap())
+    });
     group.finish();
 }
 

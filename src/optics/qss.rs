@@ -63,7 +63,7 @@ pub fn column_radiance(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optics::{fresnel, phase::BeardsleyZaneveld};
+    use crate::optics::{fresnel, phase::PhaseFunction};
 
     #[test]
     fn zero_depth_gives_no_column() {
@@ -120,7 +120,7 @@ mod tests {
         //     · {1 − exp[−z c(1 − ω0F)(1 + 1/cosθj)]}.
         let n = 1.34;
         let (a, b, z, e) = (0.07353, 0.035, 8.0, 1000.0);
-        let phase = BeardsleyZaneveld::new(0.87, 0.45).unwrap();
+        let phase = PhaseFunction::beardsley_zaneveld(0.87, 0.45).unwrap();
         let c = a + b;
         let omega0 = b / c;
         let f = phase.forward_fraction();

@@ -1,6 +1,6 @@
 //! Inherent optical properties of a water body per RGB channel, validated once.
 
-use super::phase::{BeardsleyZaneveld, PhaseError};
+use super::phase::{PhaseError, PhaseFunction};
 use crate::radiometry::Rgb;
 
 /// Smallest absorption accepted [m⁻¹]. Pure water never absorbs less than 0.0044 m⁻¹ in the
@@ -30,7 +30,7 @@ pub struct WaterOptics {
     refractive_index: f64,
     absorption: Rgb,
     scattering: Rgb,
-    phase: [BeardsleyZaneveld; 3],
+    phase: [PhaseFunction; 3],
     qss_attenuation: Rgb,
 }
 
@@ -43,6 +43,22 @@ impl WaterOptics {
         scattering: Rgb,
         e_f: f64,
         e_b: f64,
+    ) -> Result<Self, WaterError> {
+        let lobe = PhaseFunction::beardsley_zaneveld(e_f, e_b)?;
+        Self::with_phases(
+            refractive_index,
+            absorption,
+            scattering,
+            [lobe.clone(), lobe.clone(), lobe],
+        )
+    }
+
+    /// Any phase function per channel (for example a molecular + particle mixture).
+    pub fn with_phases(
+        refractive_index: f64,
+        absorption: Rgb,
+        scattering: Rgb,
+        phase: [PhaseFunction; 3],
     ) -> Result<Self, WaterError> {
         if !refractive_index.is_finite() || !(1.0..=2.0).contains(&refractive_index) {
             return Err(WaterError::RefractiveIndex(refractive_index));
@@ -62,8 +78,6 @@ impl WaterOptics {
                 }
             }
         }
-        let lobe = BeardsleyZaneveld::new(e_f, e_b)?;
-        let phase = [lobe; 3];
         let qss_attenuation = Rgb(std::array::from_fn(|i| {
             absorption.0[i] + scattering.0[i] * phase[i].backscatter_fraction()
         }));
@@ -88,7 +102,7 @@ impl WaterOptics {
         self.scattering
     }
 
-    pub fn phase(&self, channel: usize) -> &BeardsleyZaneveld {
+    pub fn phase(&self, channel: usize) -> &PhaseFunction {
         &self.phase[channel]
     }
 

@@ -1,4 +1,4 @@
-//! The Beardsley–Zaneveld (1969) phase function (paper eq. 4), normalised in closed form.
+//! The Beardsley–Zaneveld (1969) lobe (paper eq. 4), normalised in closed form.
 //!
 //! The paper's eq. 4 gives the volume scattering function β(γ) = β0/((1−e_f cosγ)⁴(1+e_b cosγ)⁴)
 //! and fixes β0 through eq. 6. We work with the normalised phase function p = β/b [sr⁻¹],
@@ -11,14 +11,7 @@
 use crate::numeric::quadrature::integrate_adaptive;
 use std::f64::consts::PI;
 
-/// A parameter that makes the phase function meaningless.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum PhaseError {
-    #[error("{name} = {value} is outside [0, 1): the Beardsley–Zaneveld integral diverges at 1")]
-    OutOfRange { name: &'static str, value: f64 },
-    #[error("{name} is not a finite number")]
-    NotFinite { name: &'static str },
-}
+use super::PhaseError;
 
 /// Beardsley–Zaneveld phase function with its derived moments.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,6 +89,12 @@ impl BeardsleyZaneveld {
     /// g = 2π∫p cosγ sinγ dγ.
     pub fn mean_cosine(&self) -> f64 {
         self.mean_cosine
+    }
+
+    /// P(cos γ ≤ μ), from the same closed form.
+    pub fn cdf(&self, mu: f64) -> f64 {
+        let mu = mu.clamp(-1.0, 1.0);
+        bz_integral(self.e_f, self.e_b, -1.0, mu) * 2.0 * PI * self.inv_norm
     }
 }
 
