@@ -9,33 +9,41 @@
 //! - the exit factor T/n² is applied where the light leaves the water (see `interface`), so
 //!   this function returns the radiance just *below* the surface.
 
-/// L_b(0⁻) = (R_d/π)(E_sun(0⁻) e^{−c' z_d/μ0'} + E_sky(0⁻) e^{−c' z_d/μ̄}) e^{−c' r}, per channel.
-///
-/// `path_to_bottom_m` is r, the distance from the surface point to the bottom along the
-/// refracted view ray (z_d/μ for a flat bottom). An infinitely deep bottom returns 0.
-#[allow(clippy::too_many_arguments)]
+/// L_b(0⁻) = (R_d/π) E_b e^{−c′ r}, per channel: the Lambertian bottom's radiance seen just
+/// below the surface. `irradiance_at_bottom` is E_b, the downwelling irradiance on the bottom
+/// (see [`attenuated_to_depth`]); `path_to_bottom_m` is r, the distance from the surface point
+/// to the bottom along the refracted view ray (z_d/μ for a flat bottom). An infinitely deep
+/// bottom returns 0.
 #[inline]
 pub fn bottom_radiance(
     albedo: f64,
     qss_attenuation: f64,
-    sun_irradiance_below: f64,
-    mu_sun: f64,
-    sky_irradiance_below: f64,
-    mu_sky: f64,
-    depth_m: f64,
+    irradiance_at_bottom: f64,
     path_to_bottom_m: f64,
 ) -> f64 {
-    if depth_m.is_infinite() || path_to_bottom_m.is_infinite() {
+    if path_to_bottom_m.is_infinite() || irradiance_at_bottom == 0.0 {
         return 0.0;
     }
-    let mu_sun = mu_sun.max(super::qss::MIN_PATH_COSINE);
-    let mu_sky = mu_sky.max(super::qss::MIN_PATH_COSINE);
-    let irradiance_at_bottom = sun_irradiance_below * (-qss_attenuation * depth_m / mu_sun).exp()
-        + sky_irradiance_below * (-qss_attenuation * depth_m / mu_sky).exp();
     albedo
         * std::f64::consts::FRAC_1_PI
         * irradiance_at_bottom
         * (-qss_attenuation * path_to_bottom_m).exp()
+}
+
+/// E(z_d) = E(0⁻) e^{−c′ z_d/μ0′}: irradiance of a collimated source refracted at cosine μ0′
+/// after the path down to depth z_d (0 for an infinitely deep bottom).
+#[inline]
+pub fn attenuated_to_depth(
+    irradiance_below: f64,
+    qss_attenuation: f64,
+    mu_source: f64,
+    depth_m: f64,
+) -> f64 {
+    if depth_m.is_infinite() {
+        return 0.0;
+    }
+    irradiance_below
+        * (-qss_attenuation * depth_m / mu_source.max(super::qss::MIN_PATH_COSINE)).exp()
 }
 
 /// r = z_d/μ: the path to a flat bottom along an in-water ray of cosine μ.
@@ -52,38 +60,37 @@ mod tests {
     #[test]
     fn zero_depth_returns_the_lit_bottom() {
         // Hard case #11: bottom = R_b/π·E_d with no attenuation.
-        let l = bottom_radiance(0.3, 0.5, 700.0, 0.8, 300.0, 0.85, 0.0, 0.0);
+        let e = attenuated_to_depth(1000.0, 0.5, 0.8, 0.0);
+        let l = bottom_radiance(0.3, 0.5, e, flat_bottom_path(0.0, 0.0));
         assert!((l - 0.3 / PI * 1000.0).abs() < 1e-12);
     }
 
     #[test]
     fn vacuum_returns_the_lit_bottom_at_any_depth() {
         // Hard case #14.
-        let l = bottom_radiance(0.2, 0.0, 700.0, 0.8, 300.0, 0.85, 12.0, 15.0);
+        let e = attenuated_to_depth(1000.0, 0.0, 0.8, 12.0);
+        let l = bottom_radiance(0.2, 0.0, e, 15.0);
         assert!((l - 0.2 / PI * 1000.0).abs() < 1e-12);
     }
 
     #[test]
     fn attenuation_is_beer_lambert_along_both_legs() {
         let (cp, z, mu0, mu) = (0.2, 3.0, 0.9, 0.7);
-        let l = bottom_radiance(1.0, cp, 1000.0, mu0, 0.0, 0.85, z, flat_bottom_path(z, mu));
+        let l = bottom_radiance(
+            1.0,
+            cp,
+            attenuated_to_depth(1000.0, cp, mu0, z),
+            flat_bottom_path(z, mu),
+        );
         let expected = 1000.0 / PI * (-cp * z * (1.0 / mu0 + 1.0 / mu)).exp();
         assert!(((l - expected) / expected).abs() < 1e-14);
     }
 
     #[test]
     fn infinitely_deep_water_hides_the_bottom() {
+        assert_eq!(attenuated_to_depth(1000.0, 0.1, 0.9, f64::INFINITY), 0.0);
         assert_eq!(
-            bottom_radiance(
-                1.0,
-                0.1,
-                1000.0,
-                0.9,
-                200.0,
-                0.85,
-                f64::INFINITY,
-                f64::INFINITY
-            ),
+            bottom_radiance(1.0, 0.1, 1000.0, flat_bottom_path(f64::INFINITY, 0.9)),
             0.0
         );
     }

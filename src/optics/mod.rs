@@ -8,6 +8,8 @@
 pub mod bottom;
 pub mod fresnel;
 pub mod interface;
+pub mod model;
+pub mod paper;
 pub mod phase;
 pub mod qss;
 pub mod sky_light;

@@ -1,42 +1,90 @@
-//! Diffuse sky light entering the water, by the effective-sun approximation of physics.md §3.2.
+//! Diffuse sky light entering the water (physics.md §3.2).
 //!
 //! The paper folds the sky into a zenith source with T(0,0) (eq. 14, erratum E5), which
 //! overstates its transmission (0.98 against 0.93–0.95 for diffuse light) and ignores the
 //! Snell cone. Here the sky is integrated once per frame over a Gauss–Legendre grid of sky
-//! directions: each patch enters with its own Fresnel transmittance and refracted direction.
-//! What the column and bottom terms then see is
-//! - E_sky(0⁻) = ∫ T(θ) L_sky cosθ dω, the exact refracted sky irradiance;
-//! - p̄(d_v), the phase function averaged over the refracted sky weighted by irradiance,
-//!   exact for each view direction and tabulated over (μ_view, azimuth from the sun);
-//! - one effective path cosine μ̄ (the irradiance-weighted mean cosine of the refracted sky
-//!   light, 0.851 for a uniform sky) for the attenuation. This is the approximation: the
-//!   exact QSS sky term would attenuate each patch along its own 1/μ0'.
+//! directions (RINGS zenith rings × AZIMUTHS azimuths, in air): every patch enters with its
+//! own Fresnel transmittance and refracted direction and acts as a collimated source.
+//!
+//! Two ways to use it:
+//! - **exact within QSS** (`SkyLightMethod::Table`): the column term is the sum over patches
+//!   of the single-source QSS column (eq. 8 corrected). Grouped by zenith ring, the depth
+//!   dependence of each ring is one closed form g(μ0′_r, μ, z_d); what depends on the view
+//!   direction, T_r(v) = Σ_φ p(γ) dE, is tabulated per ring over the in-water view direction
+//!   (μ, azimuth from the sun) and interpolated bilinearly. For a known depth the rings
+//!   collapse into one table. The bottom gets Σ_r E_r e^{−c′z_d/μ0′_r}.
+//! - **effective sun** (`SkyLightMethod::EffectiveSun`, faster, approximate): all sky light
+//!   travels at one path cosine μ̄ (its irradiance-weighted mean, 0.851 for a uniform sky at
+//!   n = 1.34), carrying E_sky(0⁻), with the exact irradiance-weighted mean phase function.
 
-use super::{fresnel, water::WaterOptics};
+use super::{fresnel, qss, water::WaterOptics};
 use crate::numeric::quadrature::GaussLegendre;
 use crate::radiometry::{Irradiance, Radiance, Rgb};
 use glam::DVec3;
 use std::f64::consts::PI;
 
-const VIEW_COSINE_NODES: usize = 33;
-const AZIMUTH_NODES: usize = 33;
-const SKY_ZENITH_NODES: usize = 16;
-const SKY_AZIMUTH_NODES: usize = 32;
+/// Zenith rings (Gauss–Legendre in cosθ_air) and azimuths of the sky quadrature.
+pub const RINGS: usize = 16;
+pub const AZIMUTHS: usize = 32;
+/// Table nodes over the in-water view cosine μ ∈ [0, 1] and |Δφ| ∈ [0, π].
+pub const VIEW_COSINE_NODES: usize = 33;
+pub const AZIMUTH_NODES: usize = 33;
+const TABLE_LEN: usize = VIEW_COSINE_NODES * AZIMUTH_NODES;
 
-/// The refracted sky light of one frame, for the effective-sun approximation.
+/// How sky light inside the water is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SkyLightMethod {
+    /// Every sky patch as its own source (exact within QSS, up to the tables).
+    #[default]
+    Table,
+    /// One effective source at the mean path cosine μ̄.
+    EffectiveSun,
+}
+
+/// One zenith ring of sky patches, refracted.
+#[derive(Clone, Debug)]
+struct Ring {
+    /// μ0′: cosine of the refracted propagation direction with the downward vertical.
+    mu_refracted: f64,
+    /// Irradiance below the surface from the whole ring, per channel.
+    irradiance_below: Rgb,
+    /// T_r(v) = Σ_φ p(γ) dE per channel on the view table.
+    phase_weighted: [Vec<f64>; 3],
+}
+
+/// The refracted sky light of one frame.
 #[derive(Clone, Debug)]
 pub struct RefractedSkyLight {
+    rings: Vec<Ring>,
     irradiance_below: Irradiance,
     mean_cosine: Rgb,
     sun_azimuth: DVec3,
-    /// p̄ per channel on a VIEW_COSINE_NODES × AZIMUTH_NODES grid over μ ∈ [0, 1] and
-    /// |Δφ| ∈ [0, π] from the sun's azimuth.
+    /// p̄ = Σ p dE / Σ dE per channel on the view table (effective sun).
     mean_phase: [Vec<f64>; 3],
+}
+
+/// Where a view direction falls in the tables: two indices and two weights.
+#[derive(Clone, Copy, Debug)]
+pub struct TableCoordinates {
+    index: usize,
+    fu: f64,
+    fv: f64,
+}
+
+impl TableCoordinates {
+    #[inline]
+    fn lookup(&self, table: &[f64]) -> f64 {
+        let i = self.index;
+        let lo = table[i] * (1.0 - self.fv) + table[i + 1] * self.fv;
+        let hi =
+            table[i + AZIMUTH_NODES] * (1.0 - self.fv) + table[i + AZIMUTH_NODES + 1] * self.fv;
+        lo * (1.0 - self.fu) + hi * self.fu
+    }
 }
 
 impl RefractedSkyLight {
     /// Integrates `sky` (radiance arriving from each upward direction) over the hemisphere.
-    /// `sun_direction` fixes the azimuth the table is measured from; the sky must be
+    /// `sun_direction` fixes the azimuth the tables are measured from; the sky must be
     /// symmetric about the sun's vertical plane, which every CIE sky is.
     pub fn build(
         sky: &dyn Fn(DVec3) -> Radiance,
@@ -44,65 +92,86 @@ impl RefractedSkyLight {
         sun_direction: DVec3,
     ) -> RefractedSkyLight {
         let n = water.refractive_index();
-        let rule = GaussLegendre::new(SKY_ZENITH_NODES);
-        let d_phi = 2.0 * PI / SKY_AZIMUTH_NODES as f64;
-        // (refracted propagation direction, irradiance below on the horizontal plane)
-        let mut patches: Vec<(DVec3, Rgb)> =
-            Vec::with_capacity(SKY_ZENITH_NODES * SKY_AZIMUTH_NODES);
-        for (cos_theta, weight) in rule.mapped(0.0, 1.0) {
-            let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
-            let cos_refracted = fresnel::refracted_cosine(cos_theta, n).unwrap_or(0.0);
-            let sin_refracted = sin_theta / n;
-            let transmittance = fresnel::transmittance(cos_theta, n);
-            for k in 0..SKY_AZIMUTH_NODES {
-                let phi = (k as f64 + 0.5) * d_phi;
-                let toward_sky =
-                    DVec3::new(sin_theta * phi.cos(), sin_theta * phi.sin(), cos_theta);
-                let radiance = sky(toward_sky);
-                let e_below =
-                    radiance.over_solid_angle(cos_theta, weight * d_phi).0 * transmittance;
-                let propagation = DVec3::new(
-                    -sin_refracted * phi.cos(),
-                    -sin_refracted * phi.sin(),
-                    -cos_refracted,
-                );
-                patches.push((propagation, e_below));
-            }
-        }
-        let total = patches.iter().fold(Rgb::ZERO, |acc, p| acc + p.1);
-        let weighted_cosine = patches
-            .iter()
-            .fold(Rgb::ZERO, |acc, (d, e)| acc + *e * (-d.z));
-        let mean_cosine = weighted_cosine.zip(total, |w, t| if t > 0.0 { w / t } else { 0.85 });
-
         let sun_azimuth = DVec3::new(sun_direction.x, sun_direction.y, 0.0)
             .try_normalize()
             .unwrap_or(DVec3::Y);
         let across = DVec3::new(-sun_azimuth.y, sun_azimuth.x, 0.0);
+        let view_directions: Vec<DVec3> = (0..TABLE_LEN)
+            .map(|k| {
+                let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
+                let dphi = PI * (k % AZIMUTH_NODES) as f64 / (AZIMUTH_NODES - 1) as f64;
+                let sin_v = (1.0 - mu * mu).max(0.0).sqrt();
+                (sun_azimuth * dphi.cos() + across * dphi.sin()) * sin_v + DVec3::Z * mu
+            })
+            .collect();
+
+        let d_phi = 2.0 * PI / AZIMUTHS as f64;
+        let rings: Vec<Ring> = GaussLegendre::new(RINGS)
+            .mapped(0.0, 1.0)
+            .map(|(cos_theta, weight)| {
+                let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+                let mu_refracted = fresnel::refracted_cosine(cos_theta, n).unwrap_or(0.0);
+                let sin_refracted = sin_theta / n;
+                let transmittance = fresnel::transmittance(cos_theta, n);
+                let patches: Vec<(DVec3, Rgb)> = (0..AZIMUTHS)
+                    .map(|k| {
+                        let phi = (k as f64 + 0.5) * d_phi;
+                        let (s, c) = phi.sin_cos();
+                        let toward_sky = DVec3::new(sin_theta * c, sin_theta * s, cos_theta);
+                        let e_below = sky(toward_sky)
+                            .over_solid_angle(cos_theta, weight * d_phi)
+                            .0
+                            * transmittance;
+                        (
+                            DVec3::new(-sin_refracted * c, -sin_refracted * s, -mu_refracted),
+                            e_below,
+                        )
+                    })
+                    .collect();
+                let irradiance_below = patches.iter().fold(Rgb::ZERO, |acc, p| acc + p.1);
+                let phase_weighted = std::array::from_fn(|channel| {
+                    let phase = water.phase(channel);
+                    view_directions
+                        .iter()
+                        .map(|v| {
+                            patches
+                                .iter()
+                                .map(|(d, e)| e.0[channel] * phase.value(d.dot(*v)))
+                                .sum()
+                        })
+                        .collect()
+                });
+                Ring {
+                    mu_refracted,
+                    irradiance_below,
+                    phase_weighted,
+                }
+            })
+            .collect();
+
+        let total = rings
+            .iter()
+            .fold(Rgb::ZERO, |acc, r| acc + r.irradiance_below);
+        let weighted_cosine = rings.iter().fold(Rgb::ZERO, |acc, r| {
+            acc + r.irradiance_below * r.mu_refracted
+        });
+        let mean_cosine = weighted_cosine.zip(total, |w, t| if t > 0.0 { w / t } else { 0.85 });
         let mean_phase = std::array::from_fn(|channel| {
             let phase = water.phase(channel);
-            let mut table = Vec::with_capacity(VIEW_COSINE_NODES * AZIMUTH_NODES);
-            for i in 0..VIEW_COSINE_NODES {
-                let mu = i as f64 / (VIEW_COSINE_NODES - 1) as f64;
-                let sin_v = (1.0 - mu * mu).max(0.0).sqrt();
-                for j in 0..AZIMUTH_NODES {
-                    let dphi = PI * j as f64 / (AZIMUTH_NODES - 1) as f64;
-                    let horizontal = sun_azimuth * dphi.cos() + across * dphi.sin();
-                    let view_up = horizontal * sin_v + DVec3::Z * mu;
-                    let (sum, weight) = patches.iter().fold((0.0, 0.0), |(s, w), (d, e)| {
-                        let e = e.0[channel];
-                        (s + e * phase.value(d.dot(view_up)), w + e)
-                    });
-                    table.push(if weight > 0.0 {
-                        sum / weight
+            (0..TABLE_LEN)
+                .map(|k| {
+                    let sum: f64 = rings.iter().map(|r| r.phase_weighted[channel][k]).sum();
+                    let t = total.0[channel];
+                    if t > 0.0 {
+                        sum / t
                     } else {
-                        phase.value(-mu)
-                    });
-                }
-            }
-            table
+                        phase.value(-view_directions[k].z)
+                    }
+                })
+                .collect()
         });
         RefractedSkyLight {
+            rings,
             irradiance_below: Irradiance(total),
             mean_cosine,
             sun_azimuth,
@@ -120,9 +189,9 @@ impl RefractedSkyLight {
         self.mean_cosine
     }
 
-    /// p̄ for the upward in-water view direction `view_up` (unit), per channel, by bilinear
-    /// interpolation in the table.
-    pub fn mean_phase(&self, view_up: DVec3) -> Rgb {
+    /// Where the upward in-water view direction `view_up` (unit) falls in the tables.
+    #[inline]
+    pub fn coordinates(&self, view_up: DVec3) -> TableCoordinates {
         let mu = view_up.z.clamp(0.0, 1.0);
         let horizontal = DVec3::new(view_up.x, view_up.y, 0.0);
         let len = horizontal.length();
@@ -133,17 +202,138 @@ impl RefractedSkyLight {
         };
         let u = mu * (VIEW_COSINE_NODES - 1) as f64;
         let v = cos_dphi.acos() / PI * (AZIMUTH_NODES - 1) as f64;
-        let i0 = (u.floor() as usize).min(VIEW_COSINE_NODES - 2);
-        let j0 = (v.floor() as usize).min(AZIMUTH_NODES - 2);
-        let fu = u - i0 as f64;
-        let fv = v - j0 as f64;
-        Rgb(std::array::from_fn(|c| {
-            let t = &self.mean_phase[c];
-            let at = |i: usize, j: usize| t[i * AZIMUTH_NODES + j];
-            let lo = at(i0, j0) * (1.0 - fv) + at(i0, j0 + 1) * fv;
-            let hi = at(i0 + 1, j0) * (1.0 - fv) + at(i0 + 1, j0 + 1) * fv;
-            lo * (1.0 - fu) + hi * fu
+        let i0 = (u as usize).min(VIEW_COSINE_NODES - 2);
+        let j0 = (v as usize).min(AZIMUTH_NODES - 2);
+        TableCoordinates {
+            index: i0 * AZIMUTH_NODES + j0,
+            fu: u - i0 as f64,
+            fv: v - j0 as f64,
+        }
+    }
+
+    /// p̄(v) per channel (effective sun).
+    pub fn mean_phase(&self, at: TableCoordinates) -> Rgb {
+        Rgb(std::array::from_fn(|c| at.lookup(&self.mean_phase[c])))
+    }
+
+    /// The sky's QSS column term L_u(0⁻) for the in-water view cosine `mu_view`, depth
+    /// `depth_m`, by `method`.
+    pub fn column_radiance(
+        &self,
+        water: &WaterOptics,
+        at: TableCoordinates,
+        mu_view: f64,
+        depth_m: f64,
+        method: SkyLightMethod,
+    ) -> Rgb {
+        let b = water.scattering();
+        let c_prime = water.qss_attenuation();
+        Rgb(std::array::from_fn(|c| match method {
+            SkyLightMethod::EffectiveSun => qss::column_radiance(
+                b.0[c],
+                c_prime.0[c],
+                at.lookup(&self.mean_phase[c]),
+                self.irradiance_below.0.0[c],
+                self.mean_cosine.0[c],
+                mu_view,
+                depth_m,
+            ),
+            SkyLightMethod::Table => self
+                .rings
+                .iter()
+                .map(|r| {
+                    // The column is linear in b·p·E, so each ring contributes b·T_r(v)·g_r.
+                    let g = qss::column_radiance(
+                        1.0,
+                        c_prime.0[c],
+                        1.0,
+                        1.0,
+                        r.mu_refracted,
+                        mu_view,
+                        depth_m,
+                    );
+                    b.0[c] * at.lookup(&r.phase_weighted[c]) * g
+                })
+                .sum(),
         }))
+    }
+
+    /// Sky irradiance reaching a bottom at `depth_m`, attenuated by c′ along each ring's
+    /// refracted path (or along μ̄ for the effective sun).
+    pub fn irradiance_at_depth(
+        &self,
+        water: &WaterOptics,
+        depth_m: f64,
+        method: SkyLightMethod,
+    ) -> Rgb {
+        let c_prime = water.qss_attenuation();
+        if depth_m.is_infinite() {
+            return Rgb::ZERO;
+        }
+        Rgb(std::array::from_fn(|c| match method {
+            SkyLightMethod::EffectiveSun => {
+                let mu = self.mean_cosine.0[c].max(qss::MIN_PATH_COSINE);
+                self.irradiance_below.0.0[c] * (-c_prime.0[c] * depth_m / mu).exp()
+            }
+            SkyLightMethod::Table => self
+                .rings
+                .iter()
+                .map(|r| {
+                    let mu = r.mu_refracted.max(qss::MIN_PATH_COSINE);
+                    r.irradiance_below.0[c] * (-c_prime.0[c] * depth_m / mu).exp()
+                })
+                .sum(),
+        }))
+    }
+
+    /// The rings collapsed for one depth: a single table per channel of the sky column term
+    /// divided by nothing (radiance per view direction), and the bottom irradiance.
+    pub fn at_depth(&self, water: &WaterOptics, depth_m: f64) -> SkyLightAtDepth {
+        let b = water.scattering();
+        let c_prime = water.qss_attenuation();
+        let column = std::array::from_fn(|c| {
+            (0..TABLE_LEN)
+                .map(|k| {
+                    let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
+                    self.rings
+                        .iter()
+                        .map(|r| {
+                            let g = qss::column_radiance(
+                                1.0,
+                                c_prime.0[c],
+                                1.0,
+                                1.0,
+                                r.mu_refracted,
+                                mu,
+                                depth_m,
+                            );
+                            b.0[c] * r.phase_weighted[c][k] * g
+                        })
+                        .sum()
+                })
+                .collect()
+        });
+        SkyLightAtDepth {
+            depth_m,
+            column,
+            bottom_irradiance: self.irradiance_at_depth(water, depth_m, SkyLightMethod::Table),
+        }
+    }
+}
+
+/// The exact sky terms for one fixed depth, collapsed into one table (the frame's constant
+/// depth): one bilinear lookup per channel instead of a sum over rings.
+#[derive(Clone, Debug)]
+pub struct SkyLightAtDepth {
+    pub depth_m: f64,
+    column: [Vec<f64>; 3],
+    pub bottom_irradiance: Rgb,
+}
+
+impl SkyLightAtDepth {
+    #[inline]
+    pub fn column_radiance(&self, at: TableCoordinates) -> Rgb {
+        Rgb(std::array::from_fn(|c| at.lookup(&self.column[c])))
     }
 }
 
@@ -178,7 +368,89 @@ mod tests {
     fn isotropic_phase_averages_to_itself() {
         let water = WaterOptics::new(1.333, Rgb::splat(0.1), Rgb::splat(0.1), 0.0, 0.0).unwrap();
         let light = RefractedSkyLight::build(&uniform_sky, &water, DVec3::Z);
-        let p = light.mean_phase(DVec3::new(0.2, 0.1, 0.97).normalize());
+        let at = light.coordinates(DVec3::new(0.2, 0.1, 0.97).normalize());
+        let p = light.mean_phase(at);
         assert!((p.0[0] - 1.0 / (4.0 * PI)).abs() < 1e-12);
+    }
+
+    /// The exact QSS sky column by brute force: every patch of a finer grid as its own sun.
+    fn brute_force_column(
+        sky: &dyn Fn(DVec3) -> Radiance,
+        water: &WaterOptics,
+        view_up: DVec3,
+        depth: f64,
+    ) -> Rgb {
+        let n = water.refractive_index();
+        let rule = GaussLegendre::new(48);
+        let azimuths = 96;
+        let d_phi = 2.0 * PI / azimuths as f64;
+        let mut total = Rgb::ZERO;
+        for (ct, w) in rule.mapped(0.0, 1.0) {
+            let st = (1.0 - ct * ct).sqrt();
+            let mu0 = fresnel::refracted_cosine(ct, n).unwrap();
+            for k in 0..azimuths {
+                let phi = (k as f64 + 0.5) * d_phi;
+                let toward = DVec3::new(st * phi.cos(), st * phi.sin(), ct);
+                let e =
+                    sky(toward).over_solid_angle(ct, w * d_phi).0 * fresnel::transmittance(ct, n);
+                let d = DVec3::new(-st / n * phi.cos(), -st / n * phi.sin(), -mu0);
+                total = total
+                    + Rgb(std::array::from_fn(|c| {
+                        qss::column_radiance(
+                            water.scattering().0[c],
+                            water.qss_attenuation().0[c],
+                            water.phase(c).value(d.dot(view_up)),
+                            e.0[c],
+                            mu0,
+                            view_up.z,
+                            depth,
+                        )
+                    }));
+            }
+        }
+        total
+    }
+
+    #[test]
+    fn the_table_method_is_the_exact_qss_sum_over_the_sky() {
+        let sun = DVec3::new(0.5, 0.3, 0.81).normalize();
+        let sky = crate::sky::Sky::from_horizontal_illuminance(
+            crate::sky::cie::CieDistribution::Clear,
+            15_000.0,
+            crate::sky::colour::SkyColour::new(20_000.0, 8_000.0),
+            sun,
+        );
+        let radiance = |d: DVec3| sky.radiance(d);
+        let water = WaterOptics::new(
+            1.333,
+            Rgb::new(0.38, 0.074, 0.037),
+            Rgb::new(0.034, 0.035, 0.037),
+            0.87,
+            0.45,
+        )
+        .unwrap();
+        let light = RefractedSkyLight::build(&radiance, &water, sun);
+        for (view, depth) in [
+            (DVec3::new(0.0, 0.0, 1.0), 8.0),
+            (DVec3::new(0.4, -0.2, 0.89), 1.0),
+            (DVec3::new(-0.6, 0.1, 0.79), f64::INFINITY),
+            (DVec3::new(0.1, 0.7, 0.70), 3.0),
+        ] {
+            let view = view.normalize();
+            let at = light.coordinates(view);
+            let exact = brute_force_column(&radiance, &water, view, depth);
+            let table = light.column_radiance(&water, at, view.z, depth, SkyLightMethod::Table);
+            let collapsed = light.at_depth(&water, depth).column_radiance(at);
+            for c in 0..3 {
+                let rel = |x: f64| (x / exact.0[c] - 1.0).abs();
+                assert!(
+                    rel(table.0[c]) < 5e-3,
+                    "{view} {depth} m ch{c}: table {} exact {}",
+                    table.0[c],
+                    exact.0[c]
+                );
+                assert!(rel(collapsed.0[c]) < 5e-3, "collapsed");
+            }
+        }
     }
 }

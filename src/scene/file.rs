@@ -68,6 +68,8 @@ pub struct WaterTable {
     pub scattering_per_m: Option<[f64; 3]>,
     pub phase_e_f: Option<f64>,
     pub phase_e_b: Option<f64>,
+    pub model: Option<String>,
+    pub sky_light: Option<String>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

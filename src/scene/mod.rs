@@ -8,6 +8,8 @@ pub mod locate;
 pub mod presets;
 
 use crate::geometry::transform::{Placement, UpAxis};
+use crate::optics::model::WaterModel;
+use crate::optics::sky_light::SkyLightMethod;
 use crate::optics::water::WaterOptics;
 use crate::radiometry::Rgb;
 use crate::sky::cie::CieDistribution;
@@ -78,6 +80,8 @@ pub struct WaterSpec {
     pub scattering_per_m: Rgb,
     pub phase_e_f: f64,
     pub phase_e_b: f64,
+    pub model: WaterModel,
+    pub sky_light: SkyLightMethod,
 }
 
 impl WaterSpec {
@@ -501,8 +505,26 @@ impl Validator<'_> {
             };
             return Err(self.error(at(key), format!("{e}{hint}")));
         }
+        let model = match &t.model {
+            None => WaterModel::Qss,
+            Some(name) => name
+                .parse()
+                .map_err(|e: String| self.error(at("model"), e))?,
+        };
+        let sky_light = match t.sky_light.as_deref() {
+            None | Some("table") => SkyLightMethod::Table,
+            Some("effective-sun") => SkyLightMethod::EffectiveSun,
+            Some(other) => {
+                return Err(self.error(
+                    at("sky_light"),
+                    format!("unknown sky-light method \"{other}\"; expected \"table\" or \"effective-sun\""),
+                ));
+            }
+        };
         Ok(WaterSpec {
             preset: Some(preset_name),
+            model,
+            sky_light,
             level_m,
             refractive_index,
             absorption_per_m: absorption,

@@ -1,47 +1,103 @@
 //! The radiance leaving a water sample toward the camera: paper eq. 10, I = I_r + I_w, with
-//! the corrections of physics.md applied term by term.
+//! the corrections of physics.md applied term by term (or the printed equations, for the
+//! `paper` model).
 
 use super::frame::FrameLighting;
-use crate::optics::{bottom, fresnel, interface, qss};
+use crate::optics::model::WaterModel;
+use crate::optics::{bottom, fresnel, interface, paper, qss};
 use crate::radiometry::{Radiance, Rgb};
 use glam::DVec3;
+
+/// The terms of eq. 10 for one view of the water, kept apart for reports.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct WaterTerms {
+    /// I_r from the sky (eq. 12, corrected).
+    pub reflected_sky: Radiance,
+    /// I_r from the sun disk.
+    pub reflected_sun: Radiance,
+    /// I_PQ just below the surface, L_u(0⁻) (eq. 8, corrected).
+    pub column_below: Radiance,
+    /// I′_Q just below the surface (eq. 15, corrected).
+    pub bottom_below: Radiance,
+    /// I_PQ and I′_Q after leaving the water toward the camera.
+    pub column_leaving: Radiance,
+    pub bottom_leaving: Radiance,
+}
+
+impl WaterTerms {
+    pub fn water_leaving(&self) -> Radiance {
+        self.column_leaving + self.bottom_leaving
+    }
+
+    pub fn total(&self) -> Radiance {
+        self.reflected_sky + self.reflected_sun + self.column_leaving + self.bottom_leaving
+    }
+}
 
 /// `view` is the unit direction from the camera to the surface point, `normal` the unit
 /// surface normal (up), `depth_m` the water depth below the point.
 #[inline]
 pub fn water_radiance(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f64) -> Radiance {
+    water_terms(frame, view, normal, depth_m).total()
+}
+
+/// Every term of the water's radiance toward the camera.
+pub fn water_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f64) -> WaterTerms {
+    match frame.model {
+        WaterModel::Qss => corrected_terms(frame, view, normal, depth_m),
+        WaterModel::Paper => printed_terms(frame, view, normal, depth_m),
+    }
+}
+
+fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f64) -> WaterTerms {
     let n = frame.water.refractive_index();
     let cos_incident = (-view.dot(normal)).clamp(0.0, 1.0);
 
     // I_r, eq. 12 corrected (E5): Fresnel-weighted sky radiance along the mirror direction,
     // plus the sun as a disk of radiance E⊥/Ω instead of δ(θi)·I0.
-    let reflected_direction = view - normal * (2.0 * view.dot(normal));
+    let mirror = view - normal * (2.0 * view.dot(normal));
     let reflectance = fresnel::reflectance(cos_incident, n);
-    let reflected = frame.environment(reflected_direction) * reflectance;
+    let mut terms = WaterTerms {
+        reflected_sky: frame.sky.radiance(mirror) * reflectance,
+        reflected_sun: frame.sun.disk_radiance(mirror) * reflectance,
+        ..Default::default()
+    };
 
     // The refracted view ray inside the water (Snell), reversed: the direction light travels
     // toward the camera, and μ its cosine with the upward vertical (the layer's axis).
     let eta = 1.0 / n;
     let Some(cos_transmitted) = fresnel::refracted_cosine(cos_incident, n) else {
-        return reflected;
+        return terms;
     };
     let refracted = view * eta + normal * (eta * cos_incident - cos_transmitted);
     let view_up = -refracted;
     let mu = view_up.z.max(0.0);
+    let at = frame.sky_below.coordinates(view_up);
 
-    // I_w = I'_Q + I_PQ (eq. 13): QSS column from sun and sky (eq. 8 corrected, E2/E3) and
-    // the Lambertian bottom (eqs. 14–15 corrected, E4), both below the surface.
+    // I_w = I′_Q + I_PQ (eq. 13): the QSS column from sun and sky (eq. 8 corrected, E2/E3)
+    // and the Lambertian bottom (eqs. 14–15 corrected, E4), both below the surface.
+    let collapsed = frame.sky_at_depth.as_ref().filter(|t| t.depth_m == depth_m);
+    let (sky_column, sky_at_bottom) = match collapsed {
+        Some(table) => (table.column_radiance(at), table.bottom_irradiance),
+        None => (
+            frame
+                .sky_below
+                .column_radiance(&frame.water, at, mu, depth_m, frame.sky_method),
+            frame
+                .sky_below
+                .irradiance_at_depth(&frame.water, depth_m, frame.sky_method),
+        ),
+    };
     let cos_scatter_sun = frame.sun_refracted.dot(view_up);
-    let sky_phase = frame.sky_below.mean_phase(view_up);
     let sun_below = frame.sun_irradiance_below.rgb();
-    let sky_below = frame.sky_below.irradiance_below().rgb();
-    let mu_sky = frame.sky_below.mean_cosine();
     let b = frame.water.scattering();
     let c_prime = frame.water.qss_attenuation();
     let path_to_bottom = bottom::flat_bottom_path(depth_m, mu);
-    let below = Rgb(std::array::from_fn(|c| {
+    let mut column = Rgb::ZERO;
+    let mut from_bottom = Rgb::ZERO;
+    for c in 0..3 {
         let phase_sun = frame.water.phase(c).value(cos_scatter_sun);
-        let column_sun = qss::column_radiance(
+        column.0[c] = qss::column_radiance(
             b.0[c],
             c_prime.0[c],
             phase_sun,
@@ -49,29 +105,77 @@ pub fn water_radiance(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m
             frame.mu_sun_refracted,
             mu,
             depth_m,
-        );
-        let column_sky = qss::column_radiance(
-            b.0[c],
+        ) + sky_column.0[c];
+        let at_bottom = bottom::attenuated_to_depth(
+            sun_below.0[c],
             c_prime.0[c],
-            sky_phase.0[c],
-            sky_below.0[c],
-            mu_sky.0[c],
-            mu,
+            frame.mu_sun_refracted,
             depth_m,
-        );
-        let bottom = bottom::bottom_radiance(
+        ) + sky_at_bottom.0[c];
+        from_bottom.0[c] = bottom::bottom_radiance(
             frame.bottom_albedo.0[c],
             c_prime.0[c],
-            sun_below.0[c],
-            frame.mu_sun_refracted,
-            sky_below.0[c],
-            mu_sky.0[c],
-            depth_m,
+            at_bottom,
             path_to_bottom,
         );
-        column_sun + column_sky + bottom
-    }));
+    }
+    terms.column_below = Radiance(column);
+    terms.bottom_below = Radiance(from_bottom);
+    // Exit through the surface: T/n², the radiance law (E3/E4).
+    terms.column_leaving = interface::radiance_leaving_water(terms.column_below, cos_incident, n);
+    terms.bottom_leaving = interface::radiance_leaving_water(terms.bottom_below, cos_incident, n);
+    terms
+}
 
-    // Exit through the surface: T/n² (the radiance law), erratum E3/E4.
-    reflected + interface::radiance_leaving_water(Radiance(below), cos_incident, n)
+/// The printed equations: eq. 12 with δ·I0 (an irradiance, E5), eq. 8 with the VSF and a
+/// zenith sun, eq. 9's transmittance, eqs. 14–15 without 1/π, all driven by the total
+/// horizontal irradiance I_i = I_0 + I_s.
+fn printed_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f64) -> WaterTerms {
+    let n = frame.water.refractive_index();
+    let cos_i = (-view.dot(normal)).clamp(0.0, 1.0);
+    let theta_i = cos_i.acos();
+    let mirror = view - normal * (2.0 * view.dot(normal));
+    let gamma = paper::eq11_reflectance(theta_i, n);
+    let sun_in_mirror = frame.sun.disk_radiance(mirror) != Radiance::ZERO;
+    let reflected_sun = if sun_in_mirror {
+        Radiance(frame.sun.normal_irradiance().rgb()) * gamma
+    } else {
+        Radiance::ZERO
+    };
+    let cos_j = fresnel::refracted_cosine(cos_i, n).unwrap_or(1.0);
+    let incident = frame.irradiance_above().rgb();
+    let entry = paper::eq14_entry_transmittance(n);
+    let exit = paper::eq8_exit_factor(theta_i, n);
+    let a = frame.water.absorption();
+    let b = frame.water.scattering();
+    let mut column_below = Rgb::ZERO;
+    let mut bottom_below = Rgb::ZERO;
+    for c in 0..3 {
+        let e_below = entry * incident.0[c];
+        column_below.0[c] = e_below
+            * paper::eq8_column_per_irradiance(
+                a.0[c],
+                b.0[c],
+                frame.water.phase(c),
+                cos_j,
+                depth_m,
+            );
+        bottom_below.0[c] = e_below
+            * paper::eq15_bottom_per_irradiance(
+                frame.bottom_albedo.0[c],
+                a.0[c],
+                b.0[c],
+                cos_j,
+                depth_m,
+            );
+    }
+    WaterTerms {
+        reflected_sky: frame.sky.radiance(mirror) * gamma,
+        reflected_sun,
+        column_below: Radiance(column_below),
+        bottom_below: Radiance(bottom_below),
+        column_leaving: Radiance(column_below) * exit,
+        // As printed, the bottom's "intensity" is added in air with no exit factor.
+        bottom_leaving: Radiance(bottom_below),
+    }
 }
