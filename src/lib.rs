@@ -11,6 +11,7 @@ pub mod load;
 pub mod numeric;
 pub mod optics;
 pub mod output;
+pub mod radiance;
 pub mod radiometry;
 pub mod raster;
 pub mod render;

@@ -1,6 +1,7 @@
 //! Command-line interface: argument parsing (clap), progress bars, messages, exit codes.
 //! No rendering logic lives here; it calls the library's stages in order.
 
+mod radiance;
 mod render;
 
 use clap::{Parser, Subcommand};
@@ -21,6 +22,8 @@ pub struct Cli {
 enum Command {
     /// Render a scene file to a PNG image.
     Render(render::RenderArgs),
+    /// Print the water model's radiance terms for one view, per channel.
+    Radiance(radiance::RadianceArgs),
 }
 
 /// Parses the command line, runs the command, and maps failure to exit code 1 (clap itself
@@ -29,6 +32,7 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render::run(args),
+        Command::Radiance(args) => radiance::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -25,7 +25,7 @@ pub enum WaterError {
 }
 
 /// Absorption a, scattering b and the phase function of one water body.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct WaterOptics {
     refractive_index: f64,
     absorption: Rgb,

@@ -1,0 +1,331 @@
+//! `aquatint radiance`: the terms of the water model for one view, per channel.
+
+use anyhow::{Context, bail};
+use aquatint::optics::model::WaterModel;
+use aquatint::optics::sky_light::SkyLightMethod;
+use aquatint::optics::water::WaterOptics;
+use aquatint::radiance::{RadianceInputs, RadianceReport, evaluate};
+use aquatint::radiometry::Rgb;
+use aquatint::scene::presets::{WATER_PRESETS, water_preset};
+use aquatint::sky::cie::CieDistribution;
+use clap::Args;
+use serde_json::{Value, json};
+
+#[derive(Args, Debug)]
+pub struct RadianceArgs {
+    /// A water preset (kaneda-fine-day, kaneda-muddy, …); other water flags override it.
+    #[arg(long)]
+    water: Option<String>,
+    /// Absorption a per channel [1/m], "R,G,B".
+    #[arg(long, value_name = "R,G,B")]
+    absorption: Option<String>,
+    /// Scattering b per channel [1/m], "R,G,B".
+    #[arg(long, value_name = "R,G,B")]
+    scattering: Option<String>,
+    /// Beardsley–Zaneveld e_f and e_b, "EF,EB".
+    #[arg(long, value_name = "EF,EB")]
+    phase: Option<String>,
+    /// Refractive index of the water.
+    #[arg(long)]
+    refractive_index: Option<f64>,
+    /// Depth of the flat bottom [m], or "inf".
+    #[arg(
+        long,
+        default_value = "inf",
+        value_name = "METRES|inf",
+        allow_hyphen_values = true
+    )]
+    depth: String,
+    /// Lambertian bottom albedo per channel, "R,G,B".
+    #[arg(long, default_value = "0.1,0.1,0.1", value_name = "R,G,B")]
+    bottom_albedo: String,
+    /// Sun zenith angle [deg].
+    #[arg(long, default_value_t = 0.0)]
+    sun_zenith: f64,
+    /// Sun azimuth [deg from north, clockwise].
+    #[arg(long, default_value_t = 180.0)]
+    sun_azimuth: f64,
+    /// Direct-beam illuminance normal to the sun [lux].
+    #[arg(long, default_value_t = 100_000.0)]
+    sun_illuminance: f64,
+    /// Zenith angle in air of the viewing direction, looking down at the water [deg, < 90].
+    #[arg(long, default_value_t = 0.0)]
+    view_zenith: f64,
+    /// Compass direction the viewer looks toward [deg from north, clockwise].
+    #[arg(long, default_value_t = 0.0)]
+    view_azimuth: f64,
+    /// black, cie-clear, cie-overcast or cie-1 … cie-15.
+    #[arg(long, default_value = "black")]
+    sky: String,
+    /// Diffuse horizontal illuminance of the sky [lux].
+    #[arg(long)]
+    sky_illuminance: Option<f64>,
+    /// How sky light inside the water is computed: table (exact within QSS) or effective-sun.
+    #[arg(long, default_value = "table")]
+    sky_light: String,
+    /// qss or paper (the printed equations).
+    #[arg(long, default_value = "qss")]
+    model: String,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+fn triple(flag: &str, text: &str) -> anyhow::Result<[f64; 3]> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|s| s.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .with_context(|| format!("{flag} {text}: expected three numbers R,G,B"))?;
+    match values.as_slice() {
+        [r, g, b] => Ok([*r, *g, *b]),
+        _ => bail!(
+            "{flag} {text}: expected three numbers R,G,B, got {}",
+            values.len()
+        ),
+    }
+}
+
+fn inputs(args: &RadianceArgs) -> anyhow::Result<RadianceInputs> {
+    let preset = match &args.water {
+        Some(name) => Some(water_preset(name).with_context(|| {
+            let known: Vec<&str> = WATER_PRESETS.iter().map(|p| p.name).collect();
+            format!(
+                "--water {name}: unknown preset; known: {}",
+                known.join(", ")
+            )
+        })?),
+        None => None,
+    };
+    if preset.is_none() && (args.absorption.is_none() || args.scattering.is_none()) {
+        bail!("give --water PRESET, or both --absorption R,G,B and --scattering R,G,B");
+    }
+    let absorption = match &args.absorption {
+        Some(t) => triple("--absorption", t)?,
+        None => preset.map(|p| p.absorption_per_m).unwrap_or_default(),
+    };
+    let scattering = match &args.scattering {
+        Some(t) => triple("--scattering", t)?,
+        None => preset.map(|p| p.scattering_per_m).unwrap_or_default(),
+    };
+    let (e_f, e_b) = match &args.phase {
+        Some(t) => {
+            let v: Vec<f64> = t
+                .split(',')
+                .map(|s| s.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .with_context(|| format!("--phase {t}: expected EF,EB"))?;
+            match v.as_slice() {
+                [f, b] => (*f, *b),
+                _ => bail!("--phase {t}: expected two numbers EF,EB"),
+            }
+        }
+        None => preset.map_or((0.87, 0.45), |p| (p.phase_e_f, p.phase_e_b)),
+    };
+    let n = args
+        .refractive_index
+        .or(preset.map(|p| p.refractive_index))
+        .unwrap_or(1.333);
+    for (flag, values) in [("--absorption", absorption), ("--scattering", scattering)] {
+        if values.iter().any(|v| !v.is_finite() || *v < 0.0) {
+            bail!("{flag}: coefficients must be finite and ≥ 0, got {values:?}");
+        }
+    }
+    let water = WaterOptics::new(n, Rgb(absorption), Rgb(scattering), e_f, e_b).map_err(|e| {
+        let flag = match e {
+            aquatint::optics::water::WaterError::Phase(_) => "--phase",
+            aquatint::optics::water::WaterError::RefractiveIndex(_) => "--refractive-index",
+            aquatint::optics::water::WaterError::Coefficient {
+                field: "scattering_per_m",
+                ..
+            } => "--scattering",
+            aquatint::optics::water::WaterError::Coefficient { .. } => "--absorption",
+        };
+        anyhow::anyhow!("{flag}: {e}")
+    })?;
+    let depth_m = if args.depth == "inf" {
+        f64::INFINITY
+    } else {
+        let d: f64 = args
+            .depth
+            .parse()
+            .with_context(|| format!("--depth {}: expected metres or inf", args.depth))?;
+        if !(d >= 0.0) {
+            bail!("--depth {}: must be ≥ 0 or inf", args.depth);
+        }
+        d
+    };
+    let bottom_albedo = triple("--bottom-albedo", &args.bottom_albedo)?;
+    if bottom_albedo.iter().any(|v| !(0.0..=1.0).contains(v)) {
+        bail!(
+            "--bottom-albedo {}: each value must lie in [0, 1]",
+            args.bottom_albedo
+        );
+    }
+    if !(0.0..=180.0).contains(&args.sun_zenith) {
+        bail!(
+            "--sun-zenith {}: must lie in [0, 180] degrees",
+            args.sun_zenith
+        );
+    }
+    if !(0.0..90.0).contains(&args.view_zenith) {
+        bail!(
+            "--view-zenith {}: must lie in [0, 90) degrees (a view from below the horizon sees no water)",
+            args.view_zenith
+        );
+    }
+    for (flag, v) in [
+        ("--sun-azimuth", args.sun_azimuth),
+        ("--view-azimuth", args.view_azimuth),
+    ] {
+        if !v.is_finite() {
+            bail!("{flag} {v}: must be a finite angle");
+        }
+    }
+    if !(args.sun_illuminance >= 0.0 && args.sun_illuminance.is_finite()) {
+        bail!(
+            "--sun-illuminance {}: must be finite and ≥ 0",
+            args.sun_illuminance
+        );
+    }
+    let sky = match args.sky.as_str() {
+        "black" => None,
+        "cie-clear" => Some(CieDistribution::Clear),
+        "cie-overcast" => Some(CieDistribution::Overcast),
+        other => Some(
+            other
+                .strip_prefix("cie-")
+                .and_then(|n| n.parse::<u8>().ok())
+                .and_then(CieDistribution::general)
+                .with_context(|| {
+                    format!(
+                        "--sky {other}: expected black, cie-clear, cie-overcast or cie-1 … cie-15"
+                    )
+                })?,
+        ),
+    };
+    let sky_illuminance = args.sky_illuminance.unwrap_or(match sky {
+        None => 0.0,
+        Some(CieDistribution::Clear) => 15_000.0,
+        Some(_) => 20_000.0,
+    });
+    if !(sky_illuminance >= 0.0 && sky_illuminance.is_finite()) {
+        bail!("--sky-illuminance {sky_illuminance}: must be finite and ≥ 0");
+    }
+    let sky_light = match args.sky_light.as_str() {
+        "table" => SkyLightMethod::Table,
+        "effective-sun" => SkyLightMethod::EffectiveSun,
+        other => bail!("--sky-light {other}: expected table or effective-sun"),
+    };
+    Ok(RadianceInputs {
+        water,
+        water_preset: args.water.clone(),
+        depth_m,
+        bottom_albedo: Rgb(bottom_albedo),
+        sun_zenith_deg: args.sun_zenith,
+        sun_azimuth_deg: args.sun_azimuth,
+        sun_normal_illuminance_lux: args.sun_illuminance,
+        view_zenith_deg: args.view_zenith,
+        view_azimuth_deg: args.view_azimuth,
+        sky,
+        sky_horizontal_illuminance_lux: sky_illuminance,
+        sky_light,
+        colour_temperature_k: 6504.0,
+    })
+}
+
+pub fn run(args: RadianceArgs) -> anyhow::Result<()> {
+    let model: WaterModel = args
+        .model
+        .parse()
+        .map_err(|e: String| anyhow::anyhow!("--model: {e}"))?;
+    let inputs = inputs(&args)?;
+    let report = evaluate(&inputs, model);
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&to_json(&args, &inputs, model.name(), &report))?
+        );
+    } else {
+        print_table(&inputs, model.name(), &report);
+    }
+    Ok(())
+}
+
+fn rgb(v: Rgb) -> Value {
+    json!(v.0)
+}
+
+fn to_json(args: &RadianceArgs, inputs: &RadianceInputs, model: &str, r: &RadianceReport) -> Value {
+    let w = &inputs.water;
+    let phase = w.phase(0);
+    json!({
+        "inputs": {
+            "water_preset": inputs.water_preset,
+            "absorption_per_m": rgb(w.absorption()),
+            "scattering_per_m": rgb(w.scattering()),
+            "phase": args.phase.clone().unwrap_or_else(|| "preset or default (0.87,0.45)".to_owned()),
+            "phase_backscatter_fraction": phase.backscatter_fraction(),
+            "refractive_index": w.refractive_index(),
+            "depth_m": if inputs.depth_m.is_finite() { json!(inputs.depth_m) } else { json!("inf") },
+            "bottom_albedo": rgb(inputs.bottom_albedo),
+            "sun_zenith_deg": inputs.sun_zenith_deg,
+            "sun_azimuth_deg": inputs.sun_azimuth_deg,
+            "sun_normal_illuminance_lux": inputs.sun_normal_illuminance_lux,
+            "view_zenith_deg": inputs.view_zenith_deg,
+            "view_azimuth_deg": inputs.view_azimuth_deg,
+            "sky": args.sky,
+            "sky_horizontal_illuminance_lux": inputs.sky_horizontal_illuminance_lux,
+            "sky_light": args.sky_light,
+            "colour_temperature_k": inputs.colour_temperature_k,
+            "model": model,
+        },
+        "units": {
+            "below_surface": "sr^-1: r_rs(0-) = L_u(0-)/E_d(0-)",
+            "above_surface": "sr^-1: radiance toward the viewer / E_d(0+); water_leaving is R_rs(0+)",
+            "irradiance": "lux per channel (photometrically scaled linear Rec. 709 RGB)",
+            "angles": "degrees; azimuths from north, clockwise; view_azimuth is the direction looked toward",
+            "coefficients": "1/m",
+        },
+        "channels": ["R", "G", "B"],
+        "below_surface": {
+            "column": rgb(r.below_column),
+            "bottom": rgb(r.below_bottom),
+            "total": rgb(r.below_total()),
+        },
+        "above_surface": {
+            "water_leaving": rgb(r.above_water_leaving),
+            "reflected_sky": rgb(r.above_reflected_sky),
+            "reflected_sun": rgb(r.above_reflected_sun),
+        },
+        "irradiance": {
+            "below_surface": rgb(r.irradiance_below),
+            "above_surface": rgb(r.irradiance_above),
+        },
+    })
+}
+
+fn print_table(inputs: &RadianceInputs, model: &str, r: &RadianceReport) {
+    let depth = if inputs.depth_m.is_finite() {
+        format!("{} m", inputs.depth_m)
+    } else {
+        "infinite".to_owned()
+    };
+    println!(
+        "model {model}; depth {depth}; sun zenith {}°, view zenith {}° (air)",
+        inputs.sun_zenith_deg, inputs.view_zenith_deg
+    );
+    println!("{:<34} {:>12} {:>12} {:>12}", "sr^-1", "R", "G", "B");
+    let row = |name: &str, v: Rgb| {
+        println!(
+            "{name:<34} {:>12.6} {:>12.6} {:>12.6}",
+            v.0[0], v.0[1], v.0[2]
+        )
+    };
+    row("r_rs(0-) column", r.below_column);
+    row("r_rs(0-) bottom", r.below_bottom);
+    row("r_rs(0-) total", r.below_total());
+    row("R_rs(0+) water-leaving", r.above_water_leaving);
+    row("reflected sky / E_d(0+)", r.above_reflected_sky);
+    row("reflected sun / E_d(0+)", r.above_reflected_sun);
+}
