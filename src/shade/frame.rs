@@ -28,6 +28,8 @@ pub struct FrameLighting {
     pub sky_below: RefractedSkyLight,
     /// The exact sky terms collapsed for the scene's one bottom depth, when it has one.
     pub sky_at_depth: Option<SkyLightAtDepth>,
+    /// Sun irradiance reaching the bottom at the scene's one depth, when it has one.
+    pub sun_at_constant_depth: Option<(f64, Rgb)>,
     pub model: WaterModel,
     pub sky_method: SkyLightMethod,
     /// Terms the frame skips, and why (reported with `--explain`).
@@ -116,7 +118,21 @@ impl FrameLighting {
             (Some(depth), SkyLightMethod::Table) => Some(sky_below.at_depth(&water, depth)),
             _ => None,
         };
+        let sun_at_constant_depth = constant_depth_m.map(|depth| {
+            let c_prime = water.qss_attenuation();
+            let below = sun_irradiance_below.rgb();
+            let at_bottom = Rgb(std::array::from_fn(|c| {
+                crate::optics::bottom::attenuated_to_depth(
+                    below.0[c],
+                    c_prime.0[c],
+                    mu_sun_refracted,
+                    depth,
+                )
+            }));
+            (depth, at_bottom)
+        });
         FrameLighting {
+            sun_at_constant_depth,
             sun,
             sky_horizontal_irradiance: horizontal_irradiance(&sky),
             sky,

@@ -93,6 +93,17 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
     let b = frame.water.scattering();
     let c_prime = frame.water.qss_attenuation();
     let path_to_bottom = bottom::flat_bottom_path(depth_m, mu);
+    let sun_at_bottom = match frame.sun_at_constant_depth {
+        Some((depth, at_bottom)) if depth == depth_m => at_bottom,
+        _ => Rgb(std::array::from_fn(|c| {
+            bottom::attenuated_to_depth(
+                sun_below.0[c],
+                c_prime.0[c],
+                frame.mu_sun_refracted,
+                depth_m,
+            )
+        })),
+    };
     let mut column = Rgb::ZERO;
     let mut from_bottom = Rgb::ZERO;
     for c in 0..3 {
@@ -106,12 +117,7 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
             mu,
             depth_m,
         ) + sky_column.0[c];
-        let at_bottom = bottom::attenuated_to_depth(
-            sun_below.0[c],
-            c_prime.0[c],
-            frame.mu_sun_refracted,
-            depth_m,
-        ) + sky_at_bottom.0[c];
+        let at_bottom = sun_at_bottom.0[c] + sky_at_bottom.0[c];
         from_bottom.0[c] = bottom::bottom_radiance(
             frame.bottom_albedo.0[c],
             c_prime.0[c],

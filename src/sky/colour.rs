@@ -33,26 +33,38 @@ fn xyz_to_linear_srgb(x: f64, y: f64, z: f64) -> Rgb {
     )
 }
 
-/// The sky's colour gradient: unit-luminance RGB as a function of the zenith cosine.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Nodes of the colour table over cosθ ∈ [0, 1].
+const COLOUR_NODES: usize = 257;
+
+/// The sky's colour gradient: unit-luminance RGB as a function of the zenith cosine,
+/// tabulated once (the daylight polynomials and matrix would otherwise run per pixel).
+#[derive(Clone, Debug, PartialEq)]
 pub struct SkyColour {
-    zenith_mired: f64,
-    horizon_mired: f64,
+    table: Vec<Rgb>,
 }
 
 impl SkyColour {
     pub fn new(zenith_cct_k: f64, horizon_cct_k: f64) -> SkyColour {
-        SkyColour {
-            zenith_mired: 1e6 / zenith_cct_k,
-            horizon_mired: 1e6 / horizon_cct_k,
-        }
+        let (zenith_mired, horizon_mired) = (1e6 / zenith_cct_k, 1e6 / horizon_cct_k);
+        let table = (0..COLOUR_NODES)
+            .map(|k| {
+                let cos_theta = k as f64 / (COLOUR_NODES - 1) as f64;
+                let mired = zenith_mired + (horizon_mired - zenith_mired) * (1.0 - cos_theta);
+                daylight_rgb(1e6 / mired)
+            })
+            .collect();
+        SkyColour { table }
     }
 
-    /// Unit-luminance RGB at zenith cosine `cos_theta` (clamped to the upper hemisphere).
+    /// Unit-luminance RGB at zenith cosine `cos_theta` (clamped to the upper hemisphere),
+    /// interpolated linearly between the nodes (the mired ramp is linear in cosθ, and the
+    /// daylight locus is smooth: the table's error is below 1e-5).
+    #[inline]
     pub fn at(&self, cos_theta: f64) -> Rgb {
-        let w = 1.0 - cos_theta.clamp(0.0, 1.0);
-        let mired = self.zenith_mired + (self.horizon_mired - self.zenith_mired) * w;
-        daylight_rgb(1e6 / mired)
+        let x = cos_theta.clamp(0.0, 1.0) * (COLOUR_NODES - 1) as f64;
+        let k = (x as usize).min(COLOUR_NODES - 2);
+        let f = x - k as f64;
+        self.table[k] * (1.0 - f) + self.table[k + 1] * f
     }
 }
 
@@ -78,5 +90,19 @@ mod tests {
         assert!(blue.0[2] > blue.0[1] && blue.0[1] > blue.0[0]);
         let warm = daylight_rgb(4500.0);
         assert!(warm.0[0] > warm.0[2]);
+    }
+
+    #[test]
+    fn the_colour_table_matches_the_direct_evaluation() {
+        let colour = SkyColour::new(20_000.0, 8_000.0);
+        for i in 0..=1000 {
+            let ct = i as f64 / 1000.0;
+            let mired = 50.0 + (125.0 - 50.0) * (1.0 - ct);
+            let direct = daylight_rgb(1e6 / mired);
+            let tabulated = colour.at(ct);
+            for c in 0..3 {
+                assert!((direct.0[c] - tabulated.0[c]).abs() < 1e-5, "cosθ {ct}");
+            }
+        }
     }
 }

@@ -10,7 +10,7 @@ use colour::SkyColour;
 use glam::DVec3;
 
 /// A CIE sky with an absolute zenith luminance and a colour model.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Sky {
     distribution: CieDistribution,
     zenith_luminance_cd_m2: f64,
