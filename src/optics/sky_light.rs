@@ -26,7 +26,9 @@ use std::f64::consts::PI;
 /// Zenith rings (Gauss–Legendre in cosθ_air) and azimuths of the sky quadrature.
 pub const RINGS: usize = 16;
 pub const AZIMUTHS: usize = 32;
-/// Table nodes over the in-water view cosine μ ∈ [0, 1] and |Δφ| ∈ [0, π].
+/// Table nodes over the in-water view cosine μ ∈ [0, 1] and the cosine of the azimuth from
+/// the sun, cos Δφ ∈ [1, −1], both evenly spaced. Everything tabulated is an even function of
+/// Δφ, hence a smooth function of cos Δφ, and indexing by the cosine needs no acos per pixel.
 pub const VIEW_COSINE_NODES: usize = 33;
 pub const AZIMUTH_NODES: usize = 33;
 const TABLE_LEN: usize = VIEW_COSINE_NODES * AZIMUTH_NODES;
@@ -99,9 +101,10 @@ impl RefractedSkyLight {
         let view_directions: Vec<DVec3> = (0..TABLE_LEN)
             .map(|k| {
                 let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
-                let dphi = PI * (k % AZIMUTH_NODES) as f64 / (AZIMUTH_NODES - 1) as f64;
+                let cos_dphi = 1.0 - 2.0 * (k % AZIMUTH_NODES) as f64 / (AZIMUTH_NODES - 1) as f64;
+                let sin_dphi = (1.0 - cos_dphi * cos_dphi).max(0.0).sqrt();
                 let sin_v = (1.0 - mu * mu).max(0.0).sqrt();
-                (sun_azimuth * dphi.cos() + across * dphi.sin()) * sin_v + DVec3::Z * mu
+                (sun_azimuth * cos_dphi + across * sin_dphi) * sin_v + DVec3::Z * mu
             })
             .collect();
 
@@ -201,7 +204,7 @@ impl RefractedSkyLight {
             1.0
         };
         let u = mu * (VIEW_COSINE_NODES - 1) as f64;
-        let v = cos_dphi.acos() / PI * (AZIMUTH_NODES - 1) as f64;
+        let v = 0.5 * (1.0 - cos_dphi) * (AZIMUTH_NODES - 1) as f64;
         let i0 = (u as usize).min(VIEW_COSINE_NODES - 2);
         let j0 = (v as usize).min(AZIMUTH_NODES - 2);
         TableCoordinates {

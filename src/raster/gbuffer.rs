@@ -89,20 +89,28 @@ impl GBuffer {
 
 /// Interpolates the surviving triangle's attributes for every sample.
 pub fn resolve(visibility: &[VisSample], scene: &RasterScene, width: u32, height: u32) -> GBuffer {
-    let samples = visibility
-        .par_iter()
-        .map(|v| {
-            if v.source == VisSample::NONE {
-                return GSample::SKY;
-            }
-            resolve_sample(v, scene)
-        })
-        .collect();
-    GBuffer {
+    let mut gbuffer = GBuffer {
         width,
         height,
-        samples,
-    }
+        samples: vec![GSample::SKY; visibility.len()],
+    };
+    resolve_into(visibility, scene, &mut gbuffer);
+    gbuffer
+}
+
+/// As [`resolve`], into an existing G-buffer of the same size (no allocation per pass).
+pub fn resolve_into(visibility: &[VisSample], scene: &RasterScene, gbuffer: &mut GBuffer) {
+    gbuffer
+        .samples
+        .par_iter_mut()
+        .zip(visibility.par_iter())
+        .for_each(|(out, v)| {
+            *out = if v.source == VisSample::NONE {
+                GSample::SKY
+            } else {
+                resolve_sample(v, scene)
+            };
+        });
 }
 
 fn resolve_sample(v: &VisSample, scene: &RasterScene) -> GSample {

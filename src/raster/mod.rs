@@ -24,7 +24,7 @@ pub mod water_plane;
 use crate::camera::PinholeCamera;
 use bands::{Fragment, bin, scan_convert};
 use clip::{ClipPlanes, ClipVertex, clip_triangle};
-use gbuffer::{GBuffer, VisSample, resolve};
+use gbuffer::{GBuffer, VisSample};
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 pub use scene::{RasterScene, RasterTriangle};
@@ -40,11 +40,13 @@ pub fn setup_triangles(
     let clip_from_render = camera.clip_from_render().as_dmat3();
     let planes = ClipPlanes::for_image(camera.width(), camera.height());
     let offset = fixed_offset(sample_offset);
-    let per_triangle: Vec<Vec<TriangleSetup>> = scene
+    // `collect` keeps the sequential order for any rayon iterator, so the setups come out in
+    // submission order whatever the thread count.
+    scene
         .triangles
         .par_iter()
         .enumerate()
-        .map(|(index, triangle)| {
+        .flat_map_iter(|(index, triangle)| {
             let corners: [ClipVertex; 3] = std::array::from_fn(|k| {
                 let mut bary = Vec3::ZERO;
                 bary[k] = 1.0;
@@ -55,21 +57,18 @@ pub fn setup_triangles(
                 }
             });
             let polygon = clip_triangle(corners, &planes);
-            let v = polygon.as_slice();
-            (1..v.len().saturating_sub(1))
-                .filter_map(|k| {
-                    TriangleSetup::new(
-                        [v[0], v[k], v[k + 1]],
-                        index as u32,
-                        offset,
-                        camera.width(),
-                        camera.height(),
-                    )
-                })
-                .collect()
+            (1..polygon.len.saturating_sub(1)).filter_map(move |k| {
+                let v = polygon.as_slice();
+                TriangleSetup::new(
+                    [v[0], v[k], v[k + 1]],
+                    index as u32,
+                    offset,
+                    camera.width(),
+                    camera.height(),
+                )
+            })
         })
-        .collect();
-    per_triangle.into_iter().flatten().collect()
+        .collect()
 }
 
 /// Scan-converts `setups` into a visibility buffer (nearest fragment per pixel).
@@ -80,14 +79,35 @@ pub fn visibility(
     sample_offset: Vec2,
     after_band: &(dyn Fn() + Sync),
 ) -> Vec<VisSample> {
-    let bins = bin(setups, height);
     let mut buffer = vec![VisSample::EMPTY; (width * height) as usize];
+    visibility_into(
+        setups,
+        width,
+        height,
+        sample_offset,
+        &mut buffer,
+        after_band,
+    );
+    buffer
+}
+
+/// As [`visibility`], into an existing buffer of width × height samples.
+pub fn visibility_into(
+    setups: &[TriangleSetup],
+    width: u32,
+    height: u32,
+    sample_offset: Vec2,
+    buffer: &mut [VisSample],
+    after_band: &(dyn Fn() + Sync),
+) {
+    let bins = bin(setups, height);
+    buffer.par_iter_mut().for_each(|v| *v = VisSample::EMPTY);
     scan_convert(
         setups,
         &bins,
         width,
         fixed_offset(sample_offset),
-        &mut buffer,
+        buffer,
         |pixel: &mut VisSample, f: &Fragment| {
             // Strictly nearer wins, so the first of two equal depths (in submission order) stays.
             if f.inv_w > pixel.inv_w {
@@ -100,7 +120,26 @@ pub fn visibility(
         },
         after_band,
     );
-    buffer
+}
+
+/// Buffers reused from one raster pass to the next.
+pub struct RasterTarget {
+    pub visibility: Vec<VisSample>,
+    pub gbuffer: GBuffer,
+}
+
+impl RasterTarget {
+    pub fn new(width: u32, height: u32) -> RasterTarget {
+        let n = (width * height) as usize;
+        RasterTarget {
+            visibility: vec![VisSample::EMPTY; n],
+            gbuffer: GBuffer {
+                width,
+                height,
+                samples: vec![gbuffer::GSample::SKY; n],
+            },
+        }
+    }
 }
 
 /// The whole raster stage for one sample offset: meshes, then the water plane.
@@ -111,19 +150,33 @@ pub fn render_gbuffer(
     water: Option<&WaterPlane>,
     after_band: &(dyn Fn() + Sync),
 ) -> GBuffer {
+    let mut target = RasterTarget::new(camera.width(), camera.height());
+    render_gbuffer_into(scene, camera, sample_offset, water, &mut target, after_band);
+    target.gbuffer
+}
+
+/// As [`render_gbuffer`], into reused buffers.
+pub fn render_gbuffer_into(
+    scene: &RasterScene,
+    camera: &PinholeCamera,
+    sample_offset: Vec2,
+    water: Option<&WaterPlane>,
+    target: &mut RasterTarget,
+    after_band: &(dyn Fn() + Sync),
+) {
     let setups = setup_triangles(scene, camera, sample_offset);
-    let vis = visibility(
+    visibility_into(
         &setups,
         camera.width(),
         camera.height(),
         sample_offset,
+        &mut target.visibility,
         after_band,
     );
-    let mut gbuffer = resolve(&vis, scene, camera.width(), camera.height());
+    gbuffer::resolve_into(&target.visibility, scene, &mut target.gbuffer);
     if let Some(water) = water {
-        water_plane::fill_water(&mut gbuffer, camera, sample_offset, water);
+        water_plane::fill_water(&mut target.gbuffer, camera, sample_offset, water);
     }
-    gbuffer
 }
 
 /// Number of bands `render_gbuffer` reports through `after_band`.

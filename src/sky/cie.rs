@@ -86,32 +86,42 @@ impl CieDistribution {
     /// the sun, with the sun at zenith angle `sun_zenith` [rad]. Directions below the horizon
     /// (cosθ ≤ 0, where the formulas are undefined) take the horizon value.
     pub fn relative_luminance(&self, cos_theta: f64, gamma: f64, sun_zenith: f64) -> f64 {
+        self.unnormalised(cos_theta, gamma, gamma.cos()) / self.zenith_value(sun_zenith)
+    }
+
+    /// The distribution before division by its zenith value: indicatrix(γ) × gradation(θ).
+    /// `cos_gamma` must be cos(`gamma`); both are passed because each form needs one.
+    #[inline]
+    pub fn unnormalised(&self, cos_theta: f64, gamma: f64, cos_gamma: f64) -> f64 {
         let cos_theta = cos_theta.clamp(0.0, 1.0);
         match *self {
             CieDistribution::Clear => {
-                let indicatrix = |g: f64| 0.91 + 10.0 * (-3.0 * g).exp() + 0.45 * g.cos().powi(2);
+                let indicatrix = 0.91 + 10.0 * (-3.0 * gamma).exp() + 0.45 * cos_gamma * cos_gamma;
                 let gradation = if cos_theta > 0.0 {
                     1.0 - (-0.32 / cos_theta).exp()
                 } else {
                     1.0
                 };
-                indicatrix(gamma) * gradation / (indicatrix(sun_zenith) * (1.0 - (-0.32f64).exp()))
+                indicatrix * gradation
             }
             CieDistribution::Overcast => (1.0 + 2.0 * cos_theta) / 3.0,
             CieDistribution::General { a, b, c, d, e, .. } => {
-                let gradation = |ct: f64| {
-                    if ct > 0.0 {
-                        1.0 + a * (b / ct).exp()
-                    } else {
-                        1.0
-                    }
+                let gradation = if cos_theta > 0.0 {
+                    1.0 + a * (b / cos_theta).exp()
+                } else {
+                    1.0
                 };
-                let indicatrix = |g: f64| {
-                    1.0 + c * ((d * g).exp() - (d * FRAC_PI_2).exp()) + e * g.cos().powi(2)
-                };
-                indicatrix(gamma) * gradation(cos_theta) / (indicatrix(sun_zenith) * gradation(1.0))
+                let indicatrix = 1.0
+                    + c * ((d * gamma).exp() - (d * FRAC_PI_2).exp())
+                    + e * cos_gamma * cos_gamma;
+                indicatrix * gradation
             }
         }
+    }
+
+    /// The unnormalised value at the zenith, for the sun at zenith angle `sun_zenith` [rad].
+    pub fn zenith_value(&self, sun_zenith: f64) -> f64 {
+        self.unnormalised(1.0, sun_zenith, sun_zenith.cos())
     }
 
     /// ∫ (L/L_z) cosθ dω over the upper hemisphere, so that E_h = L_z × this. Gauss–Legendre

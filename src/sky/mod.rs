@@ -16,7 +16,8 @@ pub struct Sky {
     zenith_luminance_cd_m2: f64,
     colour: SkyColour,
     sun_direction: DVec3,
-    sun_zenith: f64,
+    /// L_z divided by the distribution's zenith value: radiance = this × unnormalised(θ, γ).
+    scale: f64,
 }
 
 impl Sky {
@@ -31,7 +32,8 @@ impl Sky {
             zenith_luminance_cd_m2,
             colour,
             sun_direction,
-            sun_zenith: sun_direction.z.clamp(-1.0, 1.0).acos(),
+            scale: zenith_luminance_cd_m2
+                / distribution.zenith_value(sun_direction.z.clamp(-1.0, 1.0).acos()),
         }
     }
 
@@ -64,11 +66,12 @@ impl Sky {
     /// below the horizon see the horizon's radiance.
     #[inline]
     pub fn radiance(&self, direction: DVec3) -> Radiance {
-        let gamma = direction.dot(self.sun_direction).clamp(-1.0, 1.0).acos();
-        let relative = self
-            .distribution
-            .relative_luminance(direction.z, gamma, self.sun_zenith);
-        Radiance(self.colour.at(direction.z) * (relative * self.zenith_luminance_cd_m2))
+        let cos_gamma = direction.dot(self.sun_direction).clamp(-1.0, 1.0);
+        let luminance = self.scale
+            * self
+                .distribution
+                .unnormalised(direction.z, cos_gamma.acos(), cos_gamma);
+        Radiance(self.colour.at(direction.z) * luminance)
     }
 
     /// Sky irradiance on a plane of unit normal `normal`, by the isotropic view-factor
