@@ -13,4 +13,5 @@ pub mod paper;
 pub mod phase;
 pub mod qss;
 pub mod sky_light;
+pub mod spectral;
 pub mod water;
