@@ -14,6 +14,7 @@ use crate::optics::model::WaterModel;
 use crate::optics::sky_light::SkyLightMethod;
 use crate::optics::water::WaterOptics;
 use crate::radiometry::{Irradiance, Radiance, Rgb};
+use crate::scene::presets::PhaseSpec;
 use crate::shade::FrameLighting;
 use crate::shade::water::water_terms;
 use crate::sky::Sky;
@@ -28,6 +29,8 @@ pub struct RadianceInputs {
     pub water: WaterOptics,
     /// A preset name, when the water came from one.
     pub water_preset: Option<String>,
+    /// The phase function as stated (the optics hold it evaluated).
+    pub phase: PhaseSpec,
     pub depth_m: f64,
     pub bottom_albedo: Rgb,
     pub sun_zenith_deg: f64,

@@ -6,6 +6,7 @@ use aquatint::optics::sky_light::SkyLightMethod;
 use aquatint::optics::water::WaterOptics;
 use aquatint::radiance::{RadianceInputs, evaluate};
 use aquatint::radiometry::Rgb;
+use aquatint::scene::PhaseSpec;
 use std::process::Command;
 
 const FINE_DAY: ([f64; 3], [f64; 3]) = ([0.03399, 0.03500, 0.03719], [0.41135, 0.10853, 0.07463]);
@@ -17,6 +18,7 @@ fn table1(water: ([f64; 3], [f64; 3]), e_f: f64, e_b: f64, depth_m: f64) -> Radi
     RadianceInputs {
         water: WaterOptics::new(1.34, a, Rgb(b), e_f, e_b).unwrap(),
         water_preset: None,
+        phase: PhaseSpec::BeardsleyZaneveld { e_f, e_b },
         depth_m,
         bottom_albedo: Rgb::splat(0.10),
         sun_zenith_deg: 0.0,
@@ -224,4 +226,44 @@ fn invalid_parameters_are_refused_naming_the_flag() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(stderr.contains(flag), "{args:?}: {stderr}");
     }
+}
+
+#[test]
+fn pure_sea_water_is_deep_blue_in_the_ratios_of_physics_md() {
+    // Hard case #23: deep pure sea water, R_B > R_G > R_R with ratios ≈ 130 : 10 : 1 (±30 %)
+    // at 450 / 550 / 650 nm (physics.md §4.2). The QSS column's hemispherical reflectance
+    // R(0⁻) = 2π ∫ r_rs(μ) μ dμ, zenith sun, with the spectral IOPs at those wavelengths.
+    use aquatint::numeric::quadrature::GaussLegendre;
+    use aquatint::optics::phase::{Lobe, PhaseFunction};
+    use aquatint::optics::qss::column_radiance;
+    use aquatint::optics::spectral::{pure_water_absorption_per_m, pure_water_scattering_per_m};
+    let molecular = PhaseFunction::single(Lobe::Molecular);
+    let reflectance = |wavelength: f64| {
+        let a = pure_water_absorption_per_m(wavelength);
+        let b = pure_water_scattering_per_m(wavelength, 35.0);
+        let c_prime = a + b * molecular.backscatter_fraction();
+        let rule = GaussLegendre::new(32);
+        2.0 * std::f64::consts::PI
+            * rule.integrate(0.0, 1.0, |mu| mu * column_radiance(b, c_prime, molecular.value(-mu), 1.0, 1.0, mu, f64::INFINITY))
+    };
+    let (blue, green, red) = (reflectance(450.0), reflectance(550.0), reflectance(650.0));
+    assert!(blue > green && green > red);
+    let (b_ratio, g_ratio) = (blue / red, green / red);
+    assert!((b_ratio / 130.0 - 1.0).abs() < 0.3, "blue : red = {b_ratio}");
+    assert!((g_ratio / 10.0 - 1.0).abs() < 0.3, "green : red = {g_ratio}");
+
+    // The RGB preset keeps the ordering (its band averages cannot keep point ratios: the red
+    // channel's mean absorption is a_w at about 600 nm, not 650 nm).
+    let mut inputs = table1(FINE_DAY, 0.9, 0.6, f64::INFINITY);
+    let preset = aquatint::scene::presets::water_preset("pure-sea-water").unwrap();
+    let phase = preset.phase.function().unwrap();
+    inputs.water = WaterOptics::with_phases(
+        preset.refractive_index,
+        Rgb(preset.absorption_per_m),
+        Rgb(preset.scattering_per_m),
+        [phase.clone(), phase.clone(), phase],
+    )
+    .unwrap();
+    let r = evaluate(&inputs, WaterModel::Qss).below_total();
+    assert!(r.0[2] > r.0[1] && r.0[1] > r.0[0], "{r:?}");
 }

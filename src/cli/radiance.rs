@@ -6,7 +6,9 @@ use aquatint::optics::sky_light::SkyLightMethod;
 use aquatint::optics::water::WaterOptics;
 use aquatint::radiance::{RadianceInputs, RadianceReport, evaluate};
 use aquatint::radiometry::Rgb;
-use aquatint::scene::presets::{WATER_PRESETS, water_preset};
+use aquatint::scene::presets::{
+    PARTICLE_E_B, PARTICLE_E_F, PhaseSpec, water_preset, water_preset_names,
+};
 use aquatint::sky::cie::CieDistribution;
 use clap::Args;
 use serde_json::{Value, json};
@@ -89,10 +91,9 @@ fn triple(flag: &str, text: &str) -> anyhow::Result<[f64; 3]> {
 fn inputs(args: &RadianceArgs) -> anyhow::Result<RadianceInputs> {
     let preset = match &args.water {
         Some(name) => Some(water_preset(name).with_context(|| {
-            let known: Vec<&str> = WATER_PRESETS.iter().map(|p| p.name).collect();
             format!(
                 "--water {name}: unknown preset; known: {}",
-                known.join(", ")
+                water_preset_names().join(", ")
             )
         })?),
         None => None,
@@ -108,19 +109,29 @@ fn inputs(args: &RadianceArgs) -> anyhow::Result<RadianceInputs> {
         Some(t) => triple("--scattering", t)?,
         None => preset.map(|p| p.scattering_per_m).unwrap_or_default(),
     };
-    let (e_f, e_b) = match &args.phase {
+    let phase = match &args.phase {
+        Some(t) if t == "molecular" => PhaseSpec::Molecular,
         Some(t) => {
             let v: Vec<f64> = t
                 .split(',')
                 .map(|s| s.trim().parse::<f64>())
                 .collect::<Result<_, _>>()
-                .with_context(|| format!("--phase {t}: expected EF,EB"))?;
+                .with_context(|| format!("--phase {t}: expected EF,EB or molecular"))?;
             match v.as_slice() {
-                [f, b] => (*f, *b),
-                _ => bail!("--phase {t}: expected two numbers EF,EB"),
+                [e_f, e_b] => PhaseSpec::BeardsleyZaneveld {
+                    e_f: *e_f,
+                    e_b: *e_b,
+                },
+                _ => bail!("--phase {t}: expected two numbers EF,EB or molecular"),
             }
         }
-        None => preset.map_or((0.87, 0.45), |p| (p.phase_e_f, p.phase_e_b)),
+        None => preset.map_or(
+            PhaseSpec::BeardsleyZaneveld {
+                e_f: PARTICLE_E_F,
+                e_b: PARTICLE_E_B,
+            },
+            |p| p.phase,
+        ),
     };
     let n = args
         .refractive_index
@@ -131,18 +142,27 @@ fn inputs(args: &RadianceArgs) -> anyhow::Result<RadianceInputs> {
             bail!("{flag}: coefficients must be finite and ≥ 0, got {values:?}");
         }
     }
-    let water = WaterOptics::new(n, Rgb(absorption), Rgb(scattering), e_f, e_b).map_err(|e| {
-        let flag = match e {
-            aquatint::optics::water::WaterError::Phase(_) => "--phase",
-            aquatint::optics::water::WaterError::RefractiveIndex(_) => "--refractive-index",
-            aquatint::optics::water::WaterError::Coefficient {
-                field: "scattering_per_m",
-                ..
-            } => "--scattering",
-            aquatint::optics::water::WaterError::Coefficient { .. } => "--absorption",
-        };
-        anyhow::anyhow!("{flag}: {e}")
-    })?;
+    let phase_function = phase
+        .function()
+        .map_err(|e| anyhow::anyhow!("--phase: {e}"))?;
+    let phases = [
+        phase_function.clone(),
+        phase_function.clone(),
+        phase_function,
+    ];
+    let water =
+        WaterOptics::with_phases(n, Rgb(absorption), Rgb(scattering), phases).map_err(|e| {
+            let flag = match e {
+                aquatint::optics::water::WaterError::Phase(_) => "--phase",
+                aquatint::optics::water::WaterError::RefractiveIndex(_) => "--refractive-index",
+                aquatint::optics::water::WaterError::Coefficient {
+                    field: "scattering_per_m",
+                    ..
+                } => "--scattering",
+                aquatint::optics::water::WaterError::Coefficient { .. } => "--absorption",
+            };
+            anyhow::anyhow!("{flag}: {e}")
+        })?;
     let depth_m = if args.depth == "inf" {
         f64::INFINITY
     } else {
@@ -150,7 +170,7 @@ fn inputs(args: &RadianceArgs) -> anyhow::Result<RadianceInputs> {
             .depth
             .parse()
             .with_context(|| format!("--depth {}: expected metres or inf", args.depth))?;
-        if !(d >= 0.0) {
+        if d.is_nan() || d < 0.0 {
             bail!("--depth {}: must be ≥ 0 or inf", args.depth);
         }
         d
@@ -220,6 +240,7 @@ fn inputs(args: &RadianceArgs) -> anyhow::Result<RadianceInputs> {
     Ok(RadianceInputs {
         water,
         water_preset: args.water.clone(),
+        phase,
         depth_m,
         bottom_albedo: Rgb(bottom_albedo),
         sun_zenith_deg: args.sun_zenith,
@@ -264,7 +285,7 @@ fn to_json(args: &RadianceArgs, inputs: &RadianceInputs, model: &str, r: &Radian
             "water_preset": inputs.water_preset,
             "absorption_per_m": rgb(w.absorption()),
             "scattering_per_m": rgb(w.scattering()),
-            "phase": args.phase.clone().unwrap_or_else(|| "preset or default (0.87,0.45)".to_owned()),
+            "phase": inputs.phase.describe(),
             "phase_backscatter_fraction": phase.backscatter_fraction(),
             "refractive_index": w.refractive_index(),
             "depth_m": if inputs.depth_m.is_finite() { json!(inputs.depth_m) } else { json!("inf") },

@@ -16,6 +16,7 @@ use crate::sky::cie::CieDistribution;
 use crate::sky::colour::CCT_RANGE_K;
 pub use error::SceneError;
 use file::{Scale, SceneFile};
+pub use presets::PhaseSpec;
 use glam::{DVec3, Vec3};
 use std::path::{Path, PathBuf};
 
@@ -78,8 +79,7 @@ pub struct WaterSpec {
     pub refractive_index: f64,
     pub absorption_per_m: Rgb,
     pub scattering_per_m: Rgb,
-    pub phase_e_f: f64,
-    pub phase_e_b: f64,
+    pub phase: PhaseSpec,
     pub model: WaterModel,
     pub sky_light: SkyLightMethod,
 }
@@ -87,12 +87,15 @@ pub struct WaterSpec {
 impl WaterSpec {
     /// The validated optics (validation already happened when the scene was read).
     pub fn optics(&self) -> WaterOptics {
-        WaterOptics::new(
+        let phase = self
+            .phase
+            .function()
+            .expect("water was validated when the scene was read");
+        WaterOptics::with_phases(
             self.refractive_index,
             self.absorption_per_m,
             self.scattering_per_m,
-            self.phase_e_f,
-            self.phase_e_b,
+            [phase.clone(), phase.clone(), phase],
         )
         .expect("water was validated when the scene was read")
     }
@@ -479,19 +482,43 @@ impl Validator<'_> {
             }
             (None, None) => Rgb(preset.absorption_per_m),
         };
-        let phase_e_f = t.phase_e_f.unwrap_or(preset.phase_e_f);
-        let phase_e_b = t.phase_e_b.unwrap_or(preset.phase_e_b);
-        for (key, v) in [("phase_e_f", phase_e_f), ("phase_e_b", phase_e_b)] {
-            if !(0.0..1.0).contains(&v) {
-                return Err(self.error(at(key), format!("must lie in [0, 1) (the Beardsley–Zaneveld integral diverges at 1), got {v}")));
+        let phase = match (t.phase_e_f, t.phase_e_b, preset.phase) {
+            (None, None, preset_phase) => preset_phase,
+            (e_f, e_b, preset_phase) => {
+                // Either parameter given makes the lobe Beardsley–Zaneveld; the other comes from
+                // the preset's lobe, or the default particle lobe.
+                let (f0, b0) = match preset_phase {
+                    PhaseSpec::BeardsleyZaneveld { e_f, e_b } => (e_f, e_b),
+                    PhaseSpec::Molecular => (presets::PARTICLE_E_F, presets::PARTICLE_E_B),
+                };
+                PhaseSpec::BeardsleyZaneveld {
+                    e_f: e_f.unwrap_or(f0),
+                    e_b: e_b.unwrap_or(b0),
+                }
+            }
+        };
+        if let PhaseSpec::BeardsleyZaneveld { e_f, e_b } = phase {
+            for (key, v) in [("phase_e_f", e_f), ("phase_e_b", e_b)] {
+                if !(0.0..1.0).contains(&v) {
+                    return Err(self.error(
+                        at(key),
+                        format!("must lie in [0, 1) (the Beardsley–Zaneveld integral diverges at 1), got {v}"),
+                    ));
+                }
             }
         }
-        if let Err(e) = WaterOptics::new(
+        let phase_function = phase
+            .function()
+            .map_err(|e| self.error(at("phase_e_f"), e.to_string()))?;
+        if let Err(e) = WaterOptics::with_phases(
             refractive_index,
             absorption,
             scattering,
-            phase_e_f,
-            phase_e_b,
+            [
+                phase_function.clone(),
+                phase_function.clone(),
+                phase_function,
+            ],
         ) {
             let key = if t.attenuation_per_m.is_some() {
                 "attenuation_per_m"
@@ -529,8 +556,7 @@ impl Validator<'_> {
             refractive_index,
             absorption_per_m: absorption,
             scattering_per_m: scattering,
-            phase_e_f,
-            phase_e_b,
+            phase,
         })
     }
 

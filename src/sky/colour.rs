@@ -6,6 +6,8 @@
 //! temperature (mired) against 1 − cosθ; the sun disk has one CCT. This is our model, stated
 //! as such: the paper does not say how its sky was coloured.
 
+use crate::optics::spectral::colour::xyz_to_rgb;
+use crate::optics::spectral::daylight::daylight_chromaticity;
 use crate::radiometry::Rgb;
 
 /// Valid range of the CIE daylight-locus polynomials [K].
@@ -14,23 +16,8 @@ pub const CCT_RANGE_K: std::ops::RangeInclusive<f64> = 4000.0..=25000.0;
 /// Linear Rec. 709 RGB of unit luminance (Y = 1) for the daylight chromaticity at `cct_k`
 /// (clamped to [`CCT_RANGE_K`]).
 pub fn daylight_rgb(cct_k: f64) -> Rgb {
-    let t = cct_k.clamp(*CCT_RANGE_K.start(), *CCT_RANGE_K.end());
-    let x = if t <= 7000.0 {
-        -4.6070e9 / t.powi(3) + 2.9678e6 / t.powi(2) + 0.09911e3 / t + 0.244063
-    } else {
-        -2.0064e9 / t.powi(3) + 1.9018e6 / t.powi(2) + 0.24748e3 / t + 0.237040
-    };
-    let y = -3.000 * x * x + 2.870 * x - 0.275;
-    xyz_to_linear_srgb(x / y, 1.0, (1.0 - x - y) / y)
-}
-
-/// The linear sRGB (Rec. 709 primaries, D65 white) matrix of IEC 61966-2-1.
-fn xyz_to_linear_srgb(x: f64, y: f64, z: f64) -> Rgb {
-    Rgb::new(
-        3.2406 * x - 1.5372 * y - 0.4986 * z,
-        -0.9689 * x + 1.8758 * y + 0.0415 * z,
-        0.0557 * x - 0.2040 * y + 1.0570 * z,
-    )
+    let (x, y) = daylight_chromaticity(cct_k);
+    xyz_to_rgb([x / y, 1.0, (1.0 - x - y) / y])
 }
 
 /// Nodes of the colour table over cosθ ∈ [0, 1].

@@ -11,11 +11,8 @@ use crate::radiometry::Rgb;
 /// candela: 683 lm W⁻¹ at 540 THz).
 pub const LUMINOUS_EFFICACY_LM_PER_W: f64 = 683.0;
 
-/// XYZ → linear sRGB (Rec. 709 primaries, D65 white), IEC 61966-2-1.
-///
-/// The same matrix as the private `xyz_to_linear_srgb` of `crate::sky::colour`; the test
-/// `the_matrix_is_the_sky_colour_one` pins the two together through `daylight_rgb`. Once that
-/// function is `pub(crate)`, this copy should go and `xyz_to_rgb` call it.
+/// XYZ → linear sRGB (Rec. 709 primaries, D65 white), IEC 61966-2-1. The one copy of this
+/// matrix in the crate (`sky::colour` uses it through `xyz_to_rgb`).
 const XYZ_TO_LINEAR_SRGB: [[f64; 3]; 3] = [
     [3.2406, -1.5372, -0.4986],
     [-0.9689, 1.8758, 0.0415],
@@ -52,28 +49,7 @@ pub fn spectrum_to_rgb(lo_nm: f64, hi_nm: f64, f: impl Fn(f64) -> f64) -> Rgb {
 
 #[cfg(test)]
 mod tests {
-    use super::super::daylight::daylight_chromaticity;
     use super::*;
-    use crate::sky::colour::daylight_rgb;
-
-    #[test]
-    fn the_matrix_is_the_sky_colour_one() {
-        // daylight_rgb(T) = M (x/y, 1, z/y): same chromaticity formula and same M, or this
-        // fails (both are copies; see the note on XYZ_TO_LINEAR_SRGB).
-        for t in [
-            4000.0, 5000.0, 6504.0, 7000.0, 7000.5, 10000.0, 20000.0, 25000.0,
-        ] {
-            let (x, y) = daylight_chromaticity(t);
-            let ours = xyz_to_rgb([x / y, 1.0, (1.0 - x - y) / y]);
-            let sky = daylight_rgb(t);
-            for c in 0..3 {
-                assert!(
-                    (ours.0[c] - sky.0[c]).abs() < 1e-12,
-                    "{t} K: {ours:?} vs {sky:?}"
-                );
-            }
-        }
-    }
 
     #[test]
     fn the_luminance_row_of_the_inverse_is_rec709() {
