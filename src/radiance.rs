@@ -144,3 +144,173 @@ fn report_from(
         irradiance_above: above.0,
     }
 }
+
+/// Standard errors of a Monte Carlo report, per channel, in the same units.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct RadianceErrors {
+    pub below_column: Rgb,
+    pub below_bottom: Rgb,
+    pub below_total: Rgb,
+    pub above_water_leaving: Rgb,
+}
+
+/// Sky quadrature for the Monte Carlo model: each patch is one collimated beam.
+const MC_SKY_RINGS: usize = 6;
+const MC_SKY_AZIMUTHS: usize = 12;
+
+/// The same quantities by the Monte Carlo reference (all orders of scattering, internal
+/// reflection at the surface). Below-surface values are normalised by the same E_d(0⁻) as
+/// the analytic models — the transmitted sun and sky, without the light the surface reflects
+/// back down — so the three models are compared on the radiance they predict for the same
+/// illumination. Sky light is a Gauss–Legendre sum of beams (MC_SKY_RINGS × MC_SKY_AZIMUTHS),
+/// each run with photons in proportion to its irradiance.
+pub fn evaluate_monte_carlo(
+    inputs: &RadianceInputs,
+    photons: u64,
+    seed: u64,
+) -> Result<(RadianceReport, RadianceErrors), crate::reference::ReferenceError> {
+    use crate::numeric::quadrature::GaussLegendre;
+    use crate::optics::{fresnel, interface};
+    use crate::reference::{
+        BeamDirection, SlabProblem, SolverSettings, Surface, ViewDirection, solve,
+    };
+
+    let frame = inputs.frame(WaterModel::Qss);
+    let analytic = evaluate(inputs, WaterModel::Qss);
+    let n = frame.water.refractive_index();
+    let view = inputs.view_direction();
+    let cos_air = -view.z;
+    let cos_water = fresnel::refracted_cosine(cos_air, n).unwrap_or(1.0);
+    let eta = 1.0 / n;
+    let view_up = -(view * eta + DVec3::Z * (eta * cos_air - cos_water));
+    let view_direction = ViewDirection {
+        mu: view_up.z,
+        azimuth_rad: view_up.y.atan2(view_up.x),
+    };
+
+    // The beams: the sun, then the sky patches, each with its irradiance below the surface.
+    let mut beams: Vec<(BeamDirection, Rgb)> = Vec::new();
+    if frame.sun.is_above_horizon() {
+        let d = frame.sun_refracted;
+        beams.push((
+            BeamDirection {
+                mu: -d.z,
+                azimuth_rad: d.y.atan2(d.x),
+            },
+            frame.sun_irradiance_below.rgb(),
+        ));
+    }
+    if frame.sky.zenith_luminance_cd_m2() > 0.0 {
+        let d_phi = std::f64::consts::TAU / MC_SKY_AZIMUTHS as f64;
+        for (cos_theta, weight) in GaussLegendre::new(MC_SKY_RINGS).mapped(0.0, 1.0) {
+            let sin_theta = (1.0 - cos_theta * cos_theta).sqrt();
+            let mu_refracted = fresnel::refracted_cosine(cos_theta, n).unwrap_or(1e-6);
+            for k in 0..MC_SKY_AZIMUTHS {
+                let phi = (k as f64 + 0.5) * d_phi;
+                let toward_sky =
+                    DVec3::new(sin_theta * phi.cos(), sin_theta * phi.sin(), cos_theta);
+                let e = frame
+                    .sky
+                    .radiance(toward_sky)
+                    .over_solid_angle(cos_theta, weight * d_phi)
+                    .0
+                    * fresnel::transmittance(cos_theta, n);
+                // Light from the patch travels away from it.
+                beams.push((
+                    BeamDirection {
+                        mu: mu_refracted,
+                        azimuth_rad: (-toward_sky.y).atan2(-toward_sky.x),
+                    },
+                    e,
+                ));
+            }
+        }
+    }
+    let total_irradiance: f64 = beams.iter().map(|(_, e)| e.luminance()).sum();
+
+    let mut column = [SummedEstimate::default(); 3];
+    let mut bottom = [SummedEstimate::default(); 3];
+    // Column and bottom of one run are correlated: the total's error comes from the run.
+    let mut total = [SummedEstimate::default(); 3];
+    for (index, (beam, irradiance)) in beams.iter().enumerate() {
+        let share = if total_irradiance > 0.0 {
+            irradiance.luminance() / total_irradiance
+        } else {
+            0.0
+        };
+        let beam_photons = ((photons as f64 * share) as u64).max(4_000);
+        for c in 0..3 {
+            let problem = SlabProblem {
+                absorption: frame.water.absorption().0[c],
+                scattering: frame.water.scattering().0[c],
+                phase: frame.water.phase(c).clone(),
+                depth_m: inputs.depth_m,
+                bottom_albedo: inputs.bottom_albedo.0[c],
+                surface: Surface::Fresnel {
+                    refractive_index: n,
+                },
+                source: *beam,
+                views: vec![view_direction],
+                first_order_only: false,
+            };
+            let settings = SolverSettings {
+                photons: beam_photons,
+                batches: 32,
+                seed: seed.wrapping_add(1_000_003 * index as u64 + 7 * c as u64),
+            };
+            let solution = solve(&problem, &settings)?;
+            // r_rs is per E_d(0⁻) including internal reflection: convert to per beam.
+            let per_beam = solution.downwelling_over_beam.value;
+            let v = &solution.views[0];
+            let e = irradiance.0[c];
+            column[c].add(
+                e * per_beam * v.column.value,
+                e * per_beam * v.column.std_error,
+            );
+            bottom[c].add(
+                e * per_beam * v.bottom.value,
+                e * per_beam * v.bottom.std_error,
+            );
+            total[c].add(
+                e * per_beam * v.total.value,
+                e * per_beam * v.total.std_error,
+            );
+        }
+    }
+    let below = frame.irradiance_below().rgb();
+    let above = frame.irradiance_above().rgb();
+    let exit = interface::radiance_leaving_water(Radiance(Rgb::ONE), cos_air, n)
+        .0
+        .0[0];
+    let per = |x: f64, e: f64| if e > 0.0 { x / e } else { 0.0 };
+    let channel = |f: &dyn Fn(usize) -> f64| Rgb(std::array::from_fn(f));
+    let report = RadianceReport {
+        below_column: channel(&|c| per(column[c].value, below.0[c])),
+        below_bottom: channel(&|c| per(bottom[c].value, below.0[c])),
+        above_water_leaving: channel(&|c| {
+            per(exit * (column[c].value + bottom[c].value), above.0[c])
+        }),
+        ..analytic
+    };
+    let errors = RadianceErrors {
+        below_column: channel(&|c| per(column[c].variance.sqrt(), below.0[c])),
+        below_bottom: channel(&|c| per(bottom[c].variance.sqrt(), below.0[c])),
+        below_total: channel(&|c| per(total[c].variance.sqrt(), below.0[c])),
+        above_water_leaving: channel(&|c| per(exit * total[c].variance.sqrt(), above.0[c])),
+    };
+    Ok((report, errors))
+}
+
+/// A sum of independent estimates: values add, variances add.
+#[derive(Clone, Copy, Debug, Default)]
+struct SummedEstimate {
+    value: f64,
+    variance: f64,
+}
+
+impl SummedEstimate {
+    fn add(&mut self, value: f64, std_error: f64) {
+        self.value += value;
+        self.variance += std_error * std_error;
+    }
+}

@@ -3,6 +3,7 @@
 
 mod radiance;
 mod render;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -24,6 +25,8 @@ enum Command {
     Render(render::RenderArgs),
     /// Print the water model's radiance terms for one view, per channel.
     Radiance(radiance::RadianceArgs),
+    /// Check the fast models against the Monte Carlo reference over a table of cases.
+    Validate(validate::ValidateArgs),
 }
 
 /// Parses the command line, runs the command, and maps failure to exit code 1 (clap itself
@@ -33,6 +36,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render::run(args),
         Command::Radiance(args) => radiance::run(args),
+        Command::Validate(args) => validate::run_command(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

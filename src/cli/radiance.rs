@@ -4,7 +4,7 @@ use anyhow::{Context, bail};
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
 use aquatint::optics::water::WaterOptics;
-use aquatint::radiance::{RadianceInputs, RadianceReport, evaluate};
+use aquatint::radiance::{RadianceInputs, RadianceReport, evaluate, evaluate_monte_carlo};
 use aquatint::radiometry::Rgb;
 use aquatint::scene::presets::{
     PARTICLE_E_B, PARTICLE_E_F, PhaseSpec, water_preset, water_preset_names,
@@ -65,9 +65,15 @@ pub struct RadianceArgs {
     /// How sky light inside the water is computed: table (exact within QSS) or effective-sun.
     #[arg(long, default_value = "table")]
     sky_light: String,
-    /// qss or paper (the printed equations).
+    /// qss, paper (the printed equations) or mc (the Monte Carlo reference).
     #[arg(long, default_value = "qss")]
     model: String,
+    /// Photons for --model mc (over the sun and all sky patches).
+    #[arg(long, default_value_t = 1_000_000)]
+    photons: u64,
+    /// Random seed for --model mc; the same seed gives the same numbers on any thread count.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -256,19 +262,45 @@ fn inputs(args: &RadianceArgs) -> anyhow::Result<RadianceInputs> {
 }
 
 pub fn run(args: RadianceArgs) -> anyhow::Result<()> {
-    let model: WaterModel = args
-        .model
-        .parse()
-        .map_err(|e: String| anyhow::anyhow!("--model: {e}"))?;
     let inputs = inputs(&args)?;
-    let report = evaluate(&inputs, model);
-    if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&to_json(&args, &inputs, model.name(), &report))?
+    let (name, report, errors) = if args.model == "mc" {
+        anyhow::ensure!(
+            args.photons >= 1_000,
+            "--photons {}: at least 1000",
+            args.photons
         );
+        let (report, errors) = evaluate_monte_carlo(&inputs, args.photons, args.seed)?;
+        ("mc", report, Some(errors))
     } else {
-        print_table(&inputs, model.name(), &report);
+        let model: WaterModel = args
+            .model
+            .parse()
+            .map_err(|e: String| anyhow::anyhow!("--model: {e}; or mc"))?;
+        (model.name(), evaluate(&inputs, model), None)
+    };
+    if args.json {
+        let mut value = to_json(&args, &inputs, name, &report);
+        if let Some(e) = errors {
+            value["standard_error"] = json!({
+                "below_surface": {"column": rgb(e.below_column), "bottom": rgb(e.below_bottom), "total": rgb(e.below_total)},
+                "above_surface": {"water_leaving": rgb(e.above_water_leaving)},
+            });
+            value["inputs"]["photons"] = json!(args.photons);
+            value["inputs"]["seed"] = json!(args.seed);
+        }
+        println!("{}", serde_json::to_string_pretty(&value)?);
+    } else {
+        print_table(&inputs, name, &report);
+        if let Some(e) = errors {
+            let row = |label: &str, v: Rgb| {
+                println!(
+                    "{label:<34} {:>12.6} {:>12.6} {:>12.6}",
+                    v.0[0], v.0[1], v.0[2]
+                )
+            };
+            row("± r_rs(0-) total (1σ)", e.below_total);
+            row("± R_rs(0+) water-leaving (1σ)", e.above_water_leaving);
+        }
     }
     Ok(())
 }
@@ -302,7 +334,7 @@ fn to_json(args: &RadianceArgs, inputs: &RadianceInputs, model: &str, r: &Radian
             "model": model,
         },
         "units": {
-            "below_surface": "sr^-1: r_rs(0-) = L_u(0-)/E_d(0-)",
+            "below_surface": "sr^-1: r_rs(0-) = L_u(0-)/E_d(0-), E_d(0-) the transmitted sun and sky (without internally reflected light)",
             "above_surface": "sr^-1: radiance toward the viewer / E_d(0+); water_leaving is R_rs(0+)",
             "irradiance": "lux per channel (photometrically scaled linear Rec. 709 RGB)",
             "angles": "degrees; azimuths from north, clockwise; view_azimuth is the direction looked toward",

@@ -43,6 +43,7 @@ mod solver;
 mod statistics;
 mod tally;
 mod transport;
+pub mod validation;
 
 pub use error::ReferenceError;
 pub use hfunction::IsotropicHFunction;

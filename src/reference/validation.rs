@@ -1,0 +1,267 @@
+//! The validation table: the fast models against the Monte Carlo reference over a fixed set
+//! of cases (`aquatint validate`, docs/accuracy.md).
+//!
+//! Every case is one channel of one water under a sun in a black sky, seen from one direction
+//! in air; the compared quantity is r_rs(0⁻) = L_u(0⁻)/E_d(0⁻), column plus bottom, with
+//! E_d(0⁻) the transmitted beam (as in `radiance::evaluate_monte_carlo`). Cases:
+//! - the paper's Table 1 waters (Fig. 5 a "fine day", 5 d "muddy") in R, G and B at 1 m, 8 m
+//!   and infinite depth over a bottom of albedo 0.1;
+//! - clear to turbid waters across 0.001 ≤ X = b_b/(a + b_b) ≤ 0.3 (a = 0.1 m⁻¹, b from X),
+//!   deep and 3 m over the same bottom;
+//! each with the sun at the zenith and 60° from it, seen at nadir and 40° from it (sun behind
+//! the viewer). All use n = 1.333 and the default particle lobe BZ(0.87, 0.45), the water the
+//! renderer uses.
+
+use super::ReferenceError;
+use crate::optics::model::WaterModel;
+use crate::optics::sky_light::SkyLightMethod;
+use crate::optics::water::WaterOptics;
+use crate::radiance::{RadianceInputs, evaluate, evaluate_monte_carlo};
+use crate::radiometry::Rgb;
+use crate::scene::presets::{PARTICLE_E_B, PARTICLE_E_F, PhaseSpec};
+use std::time::Instant;
+
+/// One row of the table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Case {
+    pub name: String,
+    pub group: &'static str,
+    pub absorption_per_m: f64,
+    pub scattering_per_m: f64,
+    pub depth_m: f64,
+    pub bottom_albedo: f64,
+    pub sun_zenith_deg: f64,
+    pub view_zenith_deg: f64,
+}
+
+impl Case {
+    /// X = b_b/(a + b_b), the QSS single-scattering albedo.
+    pub fn backscatter_albedo(&self) -> f64 {
+        let bb = self.scattering_per_m * default_phase().backscatter_fraction();
+        bb / (self.absorption_per_m + bb)
+    }
+
+    /// The case as radiance-probe inputs (the channel in every slot; channel 0 is read).
+    pub fn inputs(&self) -> RadianceInputs {
+        let phase = default_phase();
+        RadianceInputs {
+            water: WaterOptics::with_phases(
+                1.333,
+                Rgb::splat(self.absorption_per_m),
+                Rgb::splat(self.scattering_per_m),
+                [phase.clone(), phase.clone(), phase],
+            )
+            .expect("the table's waters are valid"),
+            water_preset: None,
+            phase: PhaseSpec::BeardsleyZaneveld {
+                e_f: PARTICLE_E_F,
+                e_b: PARTICLE_E_B,
+            },
+            depth_m: self.depth_m,
+            bottom_albedo: Rgb::splat(self.bottom_albedo),
+            sun_zenith_deg: self.sun_zenith_deg,
+            sun_azimuth_deg: 180.0,
+            sun_normal_illuminance_lux: 100_000.0,
+            view_zenith_deg: self.view_zenith_deg,
+            // Looking north with the sun in the south: the sun is behind the viewer.
+            view_azimuth_deg: 0.0,
+            sky: None,
+            sky_horizontal_illuminance_lux: 0.0,
+            sky_light: SkyLightMethod::Table,
+            colour_temperature_k: 6504.0,
+        }
+    }
+}
+
+fn default_phase() -> crate::optics::phase::PhaseFunction {
+    crate::optics::phase::PhaseFunction::beardsley_zaneveld(PARTICLE_E_F, PARTICLE_E_B)
+        .expect("valid lobe")
+}
+
+const TABLE_1: [(&str, [f64; 3], [f64; 3]); 2] = [
+    (
+        "5a",
+        [0.03399, 0.03500, 0.03719],
+        [0.41135, 0.10853, 0.07463],
+    ),
+    (
+        "5d",
+        [0.06798, 0.17500, 0.07438],
+        [0.44535, 0.24853, 0.11821],
+    ),
+];
+
+/// The full table (`quick` = a subset of every group, for CI).
+pub fn cases(quick: bool) -> Vec<Case> {
+    let suns = [0.0, 60.0];
+    let views = [0.0, 40.0];
+    let mut out = Vec::new();
+    for (water, b, c) in TABLE_1 {
+        for (channel, name) in ["R", "G", "B"].iter().enumerate() {
+            for depth in [1.0, 8.0, f64::INFINITY] {
+                for sun in suns {
+                    for view in views {
+                        out.push(Case {
+                            name: format!(
+                                "{water} {name} {} sun {sun}° view {view}°",
+                                depth_label(depth)
+                            ),
+                            group: "table-1",
+                            absorption_per_m: c[channel] - b[channel],
+                            scattering_per_m: b[channel],
+                            depth_m: depth,
+                            bottom_albedo: 0.1,
+                            sun_zenith_deg: sun,
+                            view_zenith_deg: view,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    let backscatter = default_phase().backscatter_fraction();
+    for x in [0.001, 0.003, 0.01, 0.03, 0.1, 0.2, 0.3] {
+        let a = 0.1;
+        let b = x * a / ((1.0 - x) * backscatter);
+        for depth in [3.0, f64::INFINITY] {
+            for sun in suns {
+                for view in views {
+                    out.push(Case {
+                        name: format!("X={x} {} sun {sun}° view {view}°", depth_label(depth)),
+                        group: "turbidity",
+                        absorption_per_m: a,
+                        scattering_per_m: b,
+                        depth_m: depth,
+                        bottom_albedo: 0.1,
+                        sun_zenith_deg: sun,
+                        view_zenith_deg: view,
+                    });
+                }
+            }
+        }
+    }
+    if quick {
+        // Every 9th case keeps each group, depth, sun and view represented.
+        out = out.into_iter().step_by(9).collect();
+    }
+    out
+}
+
+fn depth_label(depth: f64) -> String {
+    if depth.is_finite() {
+        format!("{depth} m")
+    } else {
+        "deep".to_owned()
+    }
+}
+
+/// One model's figure for one case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelResult {
+    pub model: &'static str,
+    pub value: f64,
+    /// model/MC − 1.
+    pub relative_error: f64,
+    /// The bound it must meet, if any.
+    pub bound: Option<f64>,
+    pub passed: bool,
+    /// Wall time per evaluation [ns].
+    pub nanoseconds: f64,
+}
+
+/// One row: the reference and every model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    pub case: Case,
+    pub reference: f64,
+    pub reference_std_error: f64,
+    pub reference_photons: u64,
+    pub reference_seconds: f64,
+    pub models: Vec<ModelResult>,
+}
+
+/// Bound on |model/MC − 1| for a model on a case (physics.md §8 recommendations): QSS within
+/// 12 % where X < 0.05; the printed equations are reported, never bounded.
+pub fn bound(model: &str, case: &Case) -> Option<f64> {
+    match model {
+        "qss" | "qss-effective-sun" if case.backscatter_albedo() < 0.05 => Some(0.12),
+        _ => None,
+    }
+}
+
+/// Runs every case: the Monte Carlo reference with `photons` per case, then each model.
+/// A model passes when its error is within the bound plus three reference standard errors.
+pub fn run(cases: &[Case], photons: u64, seed: u64) -> Result<Vec<Row>, ReferenceError> {
+    cases
+        .iter()
+        .enumerate()
+        .map(|(k, case)| {
+            let inputs = case.inputs();
+            let start = Instant::now();
+            let (mc, errors) = evaluate_monte_carlo(&inputs, photons, seed.wrapping_add(k as u64))?;
+            let reference_seconds = start.elapsed().as_secs_f64();
+            let reference = mc.below_total().0[0];
+            let reference_std_error = errors.below_total.0[0];
+            let models = [
+                ("qss", WaterModel::Qss, SkyLightMethod::Table),
+                (
+                    "qss-effective-sun",
+                    WaterModel::Qss,
+                    SkyLightMethod::EffectiveSun,
+                ),
+                ("paper", WaterModel::Paper, SkyLightMethod::Table),
+            ]
+            .into_iter()
+            .map(|(name, model, sky_light)| {
+                let inputs = RadianceInputs {
+                    sky_light,
+                    ..inputs.clone()
+                };
+                let value = evaluate(&inputs, model).below_total().0[0];
+                let nanoseconds = time_per_evaluation(&inputs, model);
+                let relative_error = value / reference - 1.0;
+                let bound = bound(name, case);
+                let passed = bound.is_none_or(|b| {
+                    relative_error.abs() <= b + 3.0 * reference_std_error / reference
+                });
+                ModelResult {
+                    model: name,
+                    value,
+                    relative_error,
+                    bound,
+                    passed,
+                    nanoseconds,
+                }
+            })
+            .collect();
+            Ok(Row {
+                case: case.clone(),
+                reference,
+                reference_std_error,
+                reference_photons: photons,
+                reference_seconds,
+                models,
+            })
+        })
+        .collect()
+}
+
+/// Time of one evaluation of the water terms for the case's view, from a per-frame setup
+/// done once (the cost the renderer pays per RGB sample).
+fn time_per_evaluation(inputs: &RadianceInputs, model: WaterModel) -> f64 {
+    use crate::shade::water::water_terms;
+    let frame = inputs.frame(model);
+    let view = inputs.view_direction();
+    let repeats = 2_000;
+    let start = Instant::now();
+    let mut sink = 0.0;
+    for k in 0..repeats {
+        let view = std::hint::black_box(view) * (1.0 + k as f64 * 1e-18);
+        sink += water_terms(&frame, view, glam::DVec3::Z, inputs.depth_m)
+            .water_leaving()
+            .0
+            .0[0];
+    }
+    std::hint::black_box(sink);
+    start.elapsed().as_secs_f64() * 1e9 / repeats as f64
+}
