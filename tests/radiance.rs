@@ -244,13 +244,29 @@ fn pure_sea_water_is_deep_blue_in_the_ratios_of_physics_md() {
         let c_prime = a + b * molecular.backscatter_fraction();
         let rule = GaussLegendre::new(32);
         2.0 * std::f64::consts::PI
-            * rule.integrate(0.0, 1.0, |mu| mu * column_radiance(b, c_prime, molecular.value(-mu), 1.0, 1.0, mu, f64::INFINITY))
+            * rule.integrate(0.0, 1.0, |mu| {
+                mu * column_radiance(
+                    b,
+                    c_prime,
+                    molecular.value(-mu),
+                    1.0,
+                    1.0,
+                    mu,
+                    f64::INFINITY,
+                )
+            })
     };
     let (blue, green, red) = (reflectance(450.0), reflectance(550.0), reflectance(650.0));
     assert!(blue > green && green > red);
     let (b_ratio, g_ratio) = (blue / red, green / red);
-    assert!((b_ratio / 130.0 - 1.0).abs() < 0.3, "blue : red = {b_ratio}");
-    assert!((g_ratio / 10.0 - 1.0).abs() < 0.3, "green : red = {g_ratio}");
+    assert!(
+        (b_ratio / 130.0 - 1.0).abs() < 0.3,
+        "blue : red = {b_ratio}"
+    );
+    assert!(
+        (g_ratio / 10.0 - 1.0).abs() < 0.3,
+        "green : red = {g_ratio}"
+    );
 
     // The RGB preset keeps the ordering (its band averages cannot keep point ratios: the red
     // channel's mean absorption is a_w at about 600 nm, not 650 nm).

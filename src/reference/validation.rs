@@ -8,6 +8,7 @@
 //!   and infinite depth over a bottom of albedo 0.1;
 //! - clear to turbid waters across 0.001 ≤ X = b_b/(a + b_b) ≤ 0.3 (a = 0.1 m⁻¹, b from X),
 //!   deep and 3 m over the same bottom;
+//!
 //! each with the sun at the zenith and 60° from it, seen at nadir and 40° from it (sun behind
 //! the viewer). All use n = 1.333 and the default particle lobe BZ(0.87, 0.45), the water the
 //! renderer uses.

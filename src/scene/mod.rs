@@ -16,8 +16,8 @@ use crate::sky::cie::CieDistribution;
 use crate::sky::colour::CCT_RANGE_K;
 pub use error::SceneError;
 use file::{Scale, SceneFile};
-pub use presets::PhaseSpec;
 use glam::{DVec3, Vec3};
+pub use presets::PhaseSpec;
 use std::path::{Path, PathBuf};
 
 /// How linear radiance becomes display values.
