@@ -24,7 +24,7 @@ enum Command {
     /// Render a scene file to a PNG image.
     Render(render::RenderArgs),
     /// Print the water model's radiance terms for one view, per channel.
-    Radiance(radiance::RadianceArgs),
+    Radiance(Box<radiance::RadianceArgs>),
     /// Check the fast models against the Monte Carlo reference over a table of cases.
     Validate(validate::ValidateArgs),
 }
@@ -35,7 +35,7 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render::run(args),
-        Command::Radiance(args) => radiance::run(args),
+        Command::Radiance(args) => radiance::run(*args),
         Command::Validate(args) => validate::run_command(args),
     };
     match result {
