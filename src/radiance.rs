@@ -169,6 +169,17 @@ pub fn evaluate_monte_carlo(
     photons: u64,
     seed: u64,
 ) -> Result<(RadianceReport, RadianceErrors), crate::reference::ReferenceError> {
+    evaluate_monte_carlo_channels(inputs, photons, seed, [true; 3])
+}
+
+/// As [`evaluate_monte_carlo`], tracing only the channels marked in `channels` (the others
+/// report 0): for tables whose cases are one channel each.
+pub fn evaluate_monte_carlo_channels(
+    inputs: &RadianceInputs,
+    photons: u64,
+    seed: u64,
+    channels: [bool; 3],
+) -> Result<(RadianceReport, RadianceErrors), crate::reference::ReferenceError> {
     use crate::numeric::quadrature::GaussLegendre;
     use crate::optics::{fresnel, interface};
     use crate::reference::{
@@ -239,7 +250,7 @@ pub fn evaluate_monte_carlo(
             0.0
         };
         let beam_photons = ((photons as f64 * share) as u64).max(4_000);
-        for c in 0..3 {
+        for c in (0..3).filter(|&c| channels[c]) {
             let problem = SlabProblem {
                 absorption: frame.water.absorption().0[c],
                 scattering: frame.water.scattering().0[c],

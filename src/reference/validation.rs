@@ -17,7 +17,7 @@ use super::ReferenceError;
 use crate::optics::model::WaterModel;
 use crate::optics::sky_light::SkyLightMethod;
 use crate::optics::water::WaterOptics;
-use crate::radiance::{RadianceInputs, evaluate, evaluate_monte_carlo};
+use crate::radiance::{RadianceInputs, evaluate, evaluate_monte_carlo_channels};
 use crate::radiometry::Rgb;
 use crate::scene::presets::{PARTICLE_E_B, PARTICLE_E_F, PhaseSpec};
 use std::time::Instant;
@@ -199,7 +199,12 @@ pub fn run(cases: &[Case], photons: u64, seed: u64) -> Result<Vec<Row>, Referenc
         .map(|(k, case)| {
             let inputs = case.inputs();
             let start = Instant::now();
-            let (mc, errors) = evaluate_monte_carlo(&inputs, photons, seed.wrapping_add(k as u64))?;
+            let (mc, errors) = evaluate_monte_carlo_channels(
+                &inputs,
+                photons,
+                seed.wrapping_add(k as u64),
+                [true, false, false],
+            )?;
             let reference_seconds = start.elapsed().as_secs_f64();
             let reference = mc.below_total().0[0];
             let reference_std_error = errors.below_total.0[0];

@@ -7,7 +7,7 @@
 mod beardsley_zaneveld;
 mod henyey_greenstein;
 pub mod molecular;
-mod sampler;
+pub mod sampler;
 
 pub use beardsley_zaneveld::{BeardsleyZaneveld, bz_integral};
 pub use henyey_greenstein::HenyeyGreenstein;
@@ -256,17 +256,24 @@ mod tests {
 
     #[test]
     fn the_sampler_inverts_the_cdf_exactly_even_in_the_tails() {
-        // The back tail of a sharp forward lobe is where a table-only inverse fails.
+        // The back tail of a sharp forward lobe is where a table-only inverse is coarsest:
+        // the exact quantile meets 1e-12, the interpolated one its bound of one interval.
+        let interval = 1.0 / (sampler::TABLE_SIZE - 1) as f64;
         for p in examples() {
             let sampler = PhaseSampler::new(&p);
             let m = 20_000;
             for k in 0..m {
                 let u = (k as f64 + 0.5) / m as f64;
-                let mu = sampler.sample(u);
+                let exact = sampler.sample_exact(u);
                 assert!(
-                    (p.cdf(mu) - u).abs() < 1e-12,
-                    "{p:?}: C(sample({u})) = {}",
-                    p.cdf(mu)
+                    (p.cdf(exact) - u).abs() < 1e-12,
+                    "{p:?}: C(sample_exact({u})) = {}",
+                    p.cdf(exact)
+                );
+                let fast = sampler.sample(u);
+                assert!(
+                    (p.cdf(fast) - u).abs() <= interval * (1.0 + 1e-9),
+                    "{p:?}: C(sample({u}))"
                 );
             }
         }
