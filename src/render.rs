@@ -7,7 +7,7 @@ use crate::geometry::{Model, ModelStats};
 use crate::load::{LoadError, LoadOptions, load_model};
 use crate::raster::{self, RasterScene, WaterPlane};
 use crate::scene::Scene;
-use crate::shade::{self, FrameLighting};
+use crate::shade::{self, FrameLighting, Lighting, SpectralLighting};
 use std::time::{Duration, Instant};
 
 /// Image size and sampling for one render (the scene's `[output]`, possibly overridden).
@@ -32,6 +32,11 @@ impl RenderSettings {
 pub enum RenderError {
     #[error(transparent)]
     Load(#[from] LoadError),
+    #[error("{path}: [output] spectral_bands: {message}")]
+    Spectral {
+        path: std::path::PathBuf,
+        message: String,
+    },
     #[error("{path}: [camera]: {source}")]
     Camera {
         path: std::path::PathBuf,
@@ -44,7 +49,7 @@ pub enum RenderError {
 pub struct PreparedScene {
     pub camera: PinholeCamera,
     pub geometry: RasterScene,
-    pub frame: FrameLighting,
+    pub lighting: Lighting,
     pub water: WaterPlane,
     /// Loader warnings, each naming its file.
     pub warnings: Vec<String>,
@@ -97,7 +102,18 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
     Ok(PreparedScene {
         camera,
         geometry,
-        frame: FrameLighting::new(scene),
+        lighting: if scene.output.spectral_bands == 0 {
+            Lighting::Rgb(Box::new(FrameLighting::new(scene)))
+        } else {
+            Lighting::Spectral(
+                SpectralLighting::new(scene, scene.output.spectral_bands).map_err(|e| {
+                    RenderError::Spectral {
+                        path: scene.source.clone(),
+                        message: e.to_string(),
+                    }
+                })?,
+            )
+        },
         water: WaterPlane {
             level_m: scene.water.level_m,
             depth_m: scene.bottom.depth_m as f32,
@@ -135,7 +151,7 @@ pub fn render(
             &gbuffer,
             &prepared.camera,
             offset,
-            &prepared.frame,
+            &prepared.lighting,
             weight,
             &mut image.pixels,
         );

@@ -176,3 +176,31 @@ fn progress_is_reported_for_every_band_of_every_pass() {
         aquatint::render::progress_total(&settings)
     );
 }
+
+#[test]
+fn a_spectral_render_agrees_with_the_rgb_render_of_rgb_defined_water() {
+    // The default scene's water, sky and materials are given in RGB; spread over 12 bands
+    // and converted back through the CIE 1931 functions, the image must stay the same up to
+    // the band discretisation (physics.md: D65 through 10 bands is within 1.5 %).
+    let rgb_scene = aquatint::scene::load_scene(&default_scene_path()).unwrap();
+    let mut spectral_scene = rgb_scene.clone();
+    spectral_scene.output.spectral_bands = 12;
+    let render_mean = |scene: &Scene| {
+        let prepared = prepare(scene, &SMALL).unwrap();
+        let image = render(&prepared, &SMALL, &|| {});
+        let n = image.pixels.len() as f64;
+        image.pixels.iter().fold([0.0f64; 3], |acc, p| {
+            std::array::from_fn(|c| acc[c] + p[c] as f64 / n)
+        })
+    };
+    let rgb = render_mean(&rgb_scene);
+    let spectral = render_mean(&spectral_scene);
+    for c in 0..3 {
+        assert!(
+            (spectral[c] / rgb[c] - 1.0).abs() < 0.03,
+            "channel {c}: spectral {} rgb {}",
+            spectral[c],
+            rgb[c]
+        );
+    }
+}

@@ -55,7 +55,7 @@ fn frame(c: &mut Criterion) {
                 &gbuffer,
                 &prepared.camera,
                 offset,
-                &prepared.frame,
+                &prepared.lighting,
                 1.0,
                 &mut accumulator,
             )

@@ -65,8 +65,9 @@ pub struct RadianceArgs {
     /// How sky light inside the water is computed: table (exact within QSS) or effective-sun.
     #[arg(long, default_value = "table")]
     sky_light: String,
-    /// qss, paper (the printed equations) or mc (the Monte Carlo reference).
-    #[arg(long, default_value = "qss")]
+    /// qss-ms (QSS with the multiple-scattering correction), qss, paper (the printed
+    /// equations) or mc (the Monte Carlo reference).
+    #[arg(long, default_value = "qss-ms")]
     model: String,
     /// Photons for --model mc (over the sun and all sky patches).
     #[arg(long, default_value_t = 1_000_000)]

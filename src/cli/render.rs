@@ -68,10 +68,10 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         }
     }
     if args.explain {
-        for note in &prepared.frame.notes {
+        for note in prepared.lighting.notes() {
             eprintln!("note: {note}");
         }
-        if prepared.frame.notes.is_empty() {
+        if prepared.lighting.notes().is_empty() {
             eprintln!("note: every term of the model is evaluated for this scene");
         }
     }

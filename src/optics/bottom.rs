@@ -52,10 +52,54 @@ pub fn flat_bottom_path(depth_m: f64, mu_view: f64) -> f64 {
     depth_m / mu_view.max(super::qss::MIN_PATH_COSINE)
 }
 
+/// Diffuse (cosine-weighted) transmittance of a layer of QSS optical depth τ′ = c′z_d:
+/// t_d = ∫₀¹ 2μ e^{−τ′/μ} dμ = 2E₃(τ′), by 24-point Gauss–Legendre (the integrand is smooth
+/// in μ; its only steep part, near μ = 0, carries no weight).
+pub fn diffuse_transmittance(optical_depth: f64) -> f64 {
+    if optical_depth.is_infinite() {
+        return 0.0;
+    }
+    use std::sync::OnceLock;
+    static RULE: OnceLock<crate::numeric::quadrature::GaussLegendre> = OnceLock::new();
+    RULE.get_or_init(|| crate::numeric::quadrature::GaussLegendre::new(24))
+        .integrate(0.0, 1.0, |mu| {
+            2.0 * mu * (-optical_depth / mu.max(1e-300)).exp()
+        })
+}
+
+/// The light that bounces between the bottom and the underside of the surface: a bottom of
+/// albedo R_b under a layer of optical depth τ′ sees, besides the light from above, what it
+/// sent up and the surface reflected back (diffuse internal reflectance r_i, 0.47 for water),
+/// and so on: E_b → E_b / (1 − R_b r_i t_d(τ′)²). QSS leaves this out; the Monte Carlo
+/// reference has it (part of the multiple-scattering correction).
+pub fn surface_bottom_interreflection(
+    albedo: f64,
+    internal_reflectance: f64,
+    optical_depth: f64,
+) -> f64 {
+    let t = diffuse_transmittance(optical_depth);
+    1.0 / (1.0 - albedo * internal_reflectance * t * t)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    #[test]
+    fn diffuse_transmittance_limits() {
+        assert!((diffuse_transmittance(0.0) - 1.0).abs() < 1e-14);
+        assert_eq!(diffuse_transmittance(f64::INFINITY), 0.0);
+        // 2E₃(1) = 0.219383934… (Abramowitz & Stegun table 5.4: E₃(1) = 0.1096919670).
+        assert!((diffuse_transmittance(1.0) - 2.0 * 0.109_691_967).abs() < 1e-6);
+    }
+
+    #[test]
+    fn interreflection_is_the_geometric_series_at_zero_depth() {
+        let f = surface_bottom_interreflection(0.3, 0.4746, 0.0);
+        assert!((f - 1.0 / (1.0 - 0.3 * 0.4746)).abs() < 1e-14);
+        assert_eq!(surface_bottom_interreflection(0.0, 0.4746, 0.0), 1.0);
+    }
 
     #[test]
     fn zero_depth_returns_the_lit_bottom() {

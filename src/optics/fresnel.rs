@@ -41,6 +41,15 @@ pub fn refracted_cosine(cos_incident: f64, eta: f64) -> Option<f64> {
     (sin2_t < 1.0).then(|| (1.0 - sin2_t).sqrt())
 }
 
+/// Diffuse (cosine-weighted hemispherical) reflectance ∫₀¹ R(μ) 2μ dμ: 0.0664 from air and
+/// 0.4746 from water (η = 1/1.333), physics.md §1.3. Adaptive quadrature: from water the
+/// integrand has a kink at the critical angle.
+pub fn diffuse_reflectance(eta: f64) -> f64 {
+    crate::numeric::quadrature::integrate_adaptive(0.0, 1.0, 1e-12, &|mu: f64| {
+        2.0 * mu * reflectance(mu, eta)
+    })
+}
+
 /// Normal-incidence reflectance ((η − 1)/(η + 1))².
 pub fn normal_reflectance(eta: f64) -> f64 {
     let r = (eta - 1.0) / (eta + 1.0);
@@ -90,6 +99,12 @@ mod tests {
                 reflectance(cos_deg(deg), N)
             );
         }
+    }
+
+    #[test]
+    fn diffuse_reflectances_of_physics_md() {
+        assert!((diffuse_reflectance(N) - 0.0664).abs() < 5e-5);
+        assert!((diffuse_reflectance(1.0 / N) - 0.4746).abs() < 5e-5);
     }
 
     #[test]

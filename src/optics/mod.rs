@@ -9,6 +9,7 @@ pub mod bottom;
 pub mod fresnel;
 pub mod interface;
 pub mod model;
+pub mod multiple_scattering;
 pub mod paper;
 pub mod phase;
 pub mod qss;

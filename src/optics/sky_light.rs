@@ -33,6 +33,10 @@ pub const VIEW_COSINE_NODES: usize = 33;
 pub const AZIMUTH_NODES: usize = 33;
 const TABLE_LEN: usize = VIEW_COSINE_NODES * AZIMUTH_NODES;
 
+/// A multiplier of each sky ring's column term: (channel, ring, μ_view, depth) → factor
+/// (the multiple-scattering correction; `None` is 1).
+pub type RingFactor<'a> = Option<&'a (dyn Fn(usize, usize, f64, f64) -> f64 + Sync)>;
+
 /// How sky light inside the water is computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum SkyLightMethod {
@@ -133,6 +137,10 @@ impl RefractedSkyLight {
                     .collect();
                 let irradiance_below = patches.iter().fold(Rgb::ZERO, |acc, p| acc + p.1);
                 let phase_weighted = std::array::from_fn(|channel| {
+                    if irradiance_below.0[channel] == 0.0 {
+                        // A black ring (a black sky): nothing to tabulate.
+                        return vec![0.0; TABLE_LEN];
+                    }
                     let phase = water.phase(channel);
                     view_directions
                         .iter()
@@ -192,6 +200,11 @@ impl RefractedSkyLight {
         self.mean_cosine
     }
 
+    /// μ0′ of each zenith ring, in ring order.
+    pub fn ring_cosines(&self) -> Vec<f64> {
+        self.rings.iter().map(|r| r.mu_refracted).collect()
+    }
+
     /// Where the upward in-water view direction `view_up` (unit) falls in the tables.
     #[inline]
     pub fn coordinates(&self, view_up: DVec3) -> TableCoordinates {
@@ -220,7 +233,7 @@ impl RefractedSkyLight {
     }
 
     /// The sky's QSS column term L_u(0⁻) for the in-water view cosine `mu_view`, depth
-    /// `depth_m`, by `method`.
+    /// `depth_m`, by `method`; each ring's part (or the effective sun's) times `factor`.
     pub fn column_radiance(
         &self,
         water: &WaterOptics,
@@ -228,23 +241,28 @@ impl RefractedSkyLight {
         mu_view: f64,
         depth_m: f64,
         method: SkyLightMethod,
+        factor: RingFactor,
     ) -> Rgb {
         let b = water.scattering();
         let c_prime = water.qss_attenuation();
+        let scale = |c: usize, ring: usize| factor.map_or(1.0, |f| f(c, ring, mu_view, depth_m));
         Rgb(std::array::from_fn(|c| match method {
-            SkyLightMethod::EffectiveSun => qss::column_radiance(
-                b.0[c],
-                c_prime.0[c],
-                at.lookup(&self.mean_phase[c]),
-                self.irradiance_below.0.0[c],
-                self.mean_cosine.0[c],
-                mu_view,
-                depth_m,
-            ),
+            SkyLightMethod::EffectiveSun => {
+                qss::column_radiance(
+                    b.0[c],
+                    c_prime.0[c],
+                    at.lookup(&self.mean_phase[c]),
+                    self.irradiance_below.0.0[c],
+                    self.mean_cosine.0[c],
+                    mu_view,
+                    depth_m,
+                ) * scale(c, usize::MAX)
+            }
             SkyLightMethod::Table => self
                 .rings
                 .iter()
-                .map(|r| {
+                .enumerate()
+                .map(|(i, r)| {
                     // The column is linear in b·p·E, so each ring contributes b·T_r(v)·g_r.
                     let g = qss::column_radiance(
                         1.0,
@@ -255,7 +273,7 @@ impl RefractedSkyLight {
                         mu_view,
                         depth_m,
                     );
-                    b.0[c] * at.lookup(&r.phase_weighted[c]) * g
+                    b.0[c] * at.lookup(&r.phase_weighted[c]) * g * scale(c, i)
                 })
                 .sum(),
         }))
@@ -289,9 +307,15 @@ impl RefractedSkyLight {
         }))
     }
 
-    /// The rings collapsed for one depth: a single table per channel of the sky column term
-    /// divided by nothing (radiance per view direction), and the bottom irradiance.
-    pub fn at_depth(&self, water: &WaterOptics, depth_m: f64) -> SkyLightAtDepth {
+    /// The rings collapsed for one depth: a single table per channel of the sky column
+    /// radiance per view direction (each ring's part times `factor`), and the bottom
+    /// irradiance.
+    pub fn at_depth(
+        &self,
+        water: &WaterOptics,
+        depth_m: f64,
+        factor: RingFactor,
+    ) -> SkyLightAtDepth {
         let b = water.scattering();
         let c_prime = water.qss_attenuation();
         let column = std::array::from_fn(|c| {
@@ -300,7 +324,8 @@ impl RefractedSkyLight {
                     let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
                     self.rings
                         .iter()
-                        .map(|r| {
+                        .enumerate()
+                        .map(|(i, r)| {
                             let g = qss::column_radiance(
                                 1.0,
                                 c_prime.0[c],
@@ -310,7 +335,8 @@ impl RefractedSkyLight {
                                 mu,
                                 depth_m,
                             );
-                            b.0[c] * r.phase_weighted[c][k] * g
+                            let scale = factor.map_or(1.0, |f| f(c, i, mu, depth_m));
+                            b.0[c] * r.phase_weighted[c][k] * g * scale
                         })
                         .sum()
                 })
@@ -442,8 +468,9 @@ mod tests {
             let view = view.normalize();
             let at = light.coordinates(view);
             let exact = brute_force_column(&radiance, &water, view, depth);
-            let table = light.column_radiance(&water, at, view.z, depth, SkyLightMethod::Table);
-            let collapsed = light.at_depth(&water, depth).column_radiance(at);
+            let table =
+                light.column_radiance(&water, at, view.z, depth, SkyLightMethod::Table, None);
+            let collapsed = light.at_depth(&water, depth, None).column_radiance(at);
             for c in 0..3 {
                 let rel = |x: f64| (x / exact.0[c] - 1.0).abs();
                 assert!(

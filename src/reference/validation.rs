@@ -181,11 +181,18 @@ pub struct Row {
     pub models: Vec<ModelResult>,
 }
 
-/// Bound on |model/MC − 1| for a model on a case (physics.md §8 recommendations): QSS within
-/// 12 % where X < 0.05; the printed equations are reported, never bounded.
+/// Bound on |model/MC − 1| for a model on a case: the multiple-scattering correction within
+/// 3 % everywhere (the goal it was built for); plain QSS within 12 % where physics.md §8
+/// established it — X < 0.05 with the sun at the zenith, seen at nadir. Elsewhere plain QSS
+/// is reported, not bounded: it misses 15–25 % already at X ≈ 0.03 for an oblique sun or view
+/// (docs/accuracy.md). The printed equations are never bounded.
 pub fn bound(model: &str, case: &Case) -> Option<f64> {
+    let physics_md_regime = case.backscatter_albedo() < 0.05
+        && case.sun_zenith_deg == 0.0
+        && case.view_zenith_deg == 0.0;
     match model {
-        "qss" | "qss-effective-sun" if case.backscatter_albedo() < 0.05 => Some(0.12),
+        "qss-ms" => Some(0.03),
+        "qss" | "qss-effective-sun" if physics_md_regime => Some(0.12),
         _ => None,
     }
 }
@@ -209,6 +216,11 @@ pub fn run(cases: &[Case], photons: u64, seed: u64) -> Result<Vec<Row>, Referenc
             let reference = mc.below_total().0[0];
             let reference_std_error = errors.below_total.0[0];
             let models = [
+                (
+                    "qss-ms",
+                    WaterModel::QssMultipleScattering,
+                    SkyLightMethod::Table,
+                ),
                 ("qss", WaterModel::Qss, SkyLightMethod::Table),
                 (
                     "qss-effective-sun",

@@ -23,6 +23,7 @@ pub struct OutputTable {
     pub width: Option<u32>,
     pub height: Option<u32>,
     pub samples_per_pixel: Option<u32>,
+    pub spectral_bands: Option<usize>,
     pub exposure_ev100: Option<f64>,
     pub tone_map: Option<String>,
 }

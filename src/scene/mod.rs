@@ -34,6 +34,8 @@ pub struct Output {
     pub width: u32,
     pub height: u32,
     pub samples_per_pixel: u32,
+    /// 0 for an RGB render, else the number of spectral bands over 400–700 nm.
+    pub spectral_bands: usize,
     /// Photographic exposure at ISO 100; a luminance of 1.2·2^EV cd m⁻² maps to white.
     pub exposure_ev100: f64,
     pub tone_map: ToneMap,
@@ -80,6 +82,9 @@ pub struct WaterSpec {
     pub absorption_per_m: Rgb,
     pub scattering_per_m: Rgb,
     pub phase: PhaseSpec,
+    /// Salinity of a pure-water preset whose coefficients were not overridden: a spectral
+    /// render then uses the spectral data instead of the channel averages.
+    pub spectral_salinity_psu: Option<f64>,
     pub model: WaterModel,
     pub sky_light: SkyLightMethod,
 }
@@ -271,7 +276,15 @@ impl Validator<'_> {
                 ));
             }
         };
+        let spectral_bands = t.spectral_bands.unwrap_or(0);
+        if spectral_bands != 0 && !(3..=300).contains(&spectral_bands) {
+            return Err(self.error(
+                ("output", None, "spectral_bands"),
+                format!("must be 0 (RGB) or lie in [3, 300], got {spectral_bands}"),
+            ));
+        }
         Ok(Output {
+            spectral_bands,
             width: side("width", t.width, 1280)?,
             height: side("height", t.height, 720)?,
             samples_per_pixel: samples,
@@ -533,7 +546,7 @@ impl Validator<'_> {
             return Err(self.error(at(key), format!("{e}{hint}")));
         }
         let model = match &t.model {
-            None => WaterModel::Qss,
+            None => WaterModel::QssMultipleScattering,
             Some(name) => name
                 .parse()
                 .map_err(|e: String| self.error(at("model"), e))?,
@@ -557,6 +570,11 @@ impl Validator<'_> {
             absorption_per_m: absorption,
             scattering_per_m: scattering,
             phase,
+            spectral_salinity_psu: preset.spectral_salinity_psu.filter(|_| {
+                t.absorption_per_m.is_none()
+                    && t.attenuation_per_m.is_none()
+                    && t.scattering_per_m.is_none()
+            }),
         })
     }
 

@@ -55,6 +55,9 @@ pub struct WaterPreset {
     pub absorption_per_m: [f64; 3],
     pub scattering_per_m: [f64; 3],
     pub phase: PhaseSpec,
+    /// For waters defined by spectral data: the salinity [PSU] of pure water, so that a
+    /// spectral render uses the spectra rather than the channel averages.
+    pub spectral_salinity_psu: Option<f64>,
 }
 
 /// The default particle lobe (physics.md §2.1).
@@ -91,6 +94,7 @@ pub const WATER_PRESETS: &[WaterPreset] = &[
         absorption_per_m: minus(FINE_DAY_C, FINE_DAY_B),
         scattering_per_m: FINE_DAY_B,
         phase: PARTICLE_LOBE,
+        spectral_salinity_psu: None,
     },
     WaterPreset {
         name: "kaneda-muddy",
@@ -99,6 +103,7 @@ pub const WATER_PRESETS: &[WaterPreset] = &[
         absorption_per_m: minus(MUDDY_C, MUDDY_B),
         scattering_per_m: MUDDY_B,
         phase: PARTICLE_LOBE,
+        spectral_salinity_psu: None,
     },
     WaterPreset {
         name: "pure-fresh-water",
@@ -111,6 +116,7 @@ pub const WATER_PRESETS: &[WaterPreset] = &[
             0.0032179662074978957,
         ],
         phase: PhaseSpec::Molecular,
+        spectral_salinity_psu: Some(0.0),
     },
     WaterPreset {
         name: "pure-sea-water",
@@ -123,6 +129,7 @@ pub const WATER_PRESETS: &[WaterPreset] = &[
             0.004131172833950001,
         ],
         phase: PhaseSpec::Molecular,
+        spectral_salinity_psu: Some(35.0),
     },
 ];
 

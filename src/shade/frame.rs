@@ -3,12 +3,104 @@
 
 use crate::numeric::quadrature::GaussLegendre;
 use crate::optics::model::WaterModel;
+use crate::optics::multiple_scattering::{
+    self, DepthCorrection, MultipleScattering, SourceCorrection,
+};
 use crate::optics::sky_light::{RefractedSkyLight, SkyLightAtDepth, SkyLightMethod};
 use crate::optics::{fresnel, water::WaterOptics};
 use crate::radiometry::{Irradiance, Radiance, Rgb};
 use crate::scene::{Scene, SkyBrightness};
 use crate::sky::{Sky, cie::CieDistribution, colour::SkyColour, sun::Sun};
 use glam::DVec3;
+
+/// The multiple-scattering correction of one frame: per channel, the water's X, the table
+/// reduced for the sun's refracted cosine, for each sky ring, and for the effective sun.
+#[derive(Clone, Debug)]
+pub struct FrameMultipleScattering {
+    pub x: Rgb,
+    pub sun: [SourceCorrection; 3],
+    /// Per ring (azimuth-averaged), per channel.
+    pub sky_rings: Vec<[SourceCorrection; 3]>,
+    /// At the effective sun's μ̄ (azimuth-averaged), per channel.
+    pub sky_effective: [SourceCorrection; 3],
+    /// Diffuse reflectance of the underside of the surface, r_i.
+    pub internal_reflectance: f64,
+    /// Everything above reduced for the scene's one depth, when it has one.
+    pub at_constant_depth: Option<CorrectionAtDepth>,
+}
+
+/// The frame's correction at its one bottom depth: sun and sky-bottom factors over (μ, cos Δφ),
+/// and the bottom–surface interreflection per channel.
+#[derive(Clone, Debug)]
+pub struct CorrectionAtDepth {
+    pub depth_m: f64,
+    pub sun: [DepthCorrection; 3],
+    pub sky: [DepthCorrection; 3],
+    pub interreflection: Rgb,
+}
+
+impl FrameMultipleScattering {
+    fn new(
+        table: &MultipleScattering,
+        water: &WaterOptics,
+        mu_sun: f64,
+        sky: &RefractedSkyLight,
+        bottom_albedo: Rgb,
+        constant_depth_m: Option<f64>,
+    ) -> Self {
+        let c_prime = water.qss_attenuation();
+        let x = Rgb(std::array::from_fn(|c| {
+            (c_prime.0[c] - water.absorption().0[c]) / c_prime.0[c]
+        }));
+        let mean = sky.mean_cosine();
+        let sun: [SourceCorrection; 3] = std::array::from_fn(|c| table.for_source(x.0[c], mu_sun));
+        let sky_effective: [SourceCorrection; 3] =
+            std::array::from_fn(|c| table.for_diffuse(x.0[c], mean.0[c]));
+        let internal_reflectance = fresnel::diffuse_reflectance(1.0 / water.refractive_index());
+        let at_constant_depth = constant_depth_m.map(|depth_m| CorrectionAtDepth {
+            depth_m,
+            sun: std::array::from_fn(|c| sun[c].at_depth(c_prime.0[c] * depth_m)),
+            sky: std::array::from_fn(|c| sky_effective[c].at_depth(c_prime.0[c] * depth_m)),
+            interreflection: Rgb(std::array::from_fn(|c| {
+                crate::optics::bottom::surface_bottom_interreflection(
+                    bottom_albedo.0[c],
+                    internal_reflectance,
+                    c_prime.0[c] * depth_m,
+                )
+            })),
+        });
+        FrameMultipleScattering {
+            sun,
+            sky_rings: sky
+                .ring_cosines()
+                .into_iter()
+                .map(|mu0| std::array::from_fn(|c| table.for_diffuse(x.0[c], mu0)))
+                .collect(),
+            sky_effective,
+            internal_reflectance,
+            at_constant_depth,
+            x,
+        }
+    }
+
+    /// The sky ring factor for `SkyLightMethod` sums; `ring` = usize::MAX is the effective sun.
+    pub fn sky_column_factor(
+        &self,
+        water: &WaterOptics,
+        channel: usize,
+        ring: usize,
+        mu: f64,
+        depth_m: f64,
+    ) -> f64 {
+        let tau = water.qss_attenuation().0[channel] * depth_m;
+        let correction = if ring == usize::MAX {
+            &self.sky_effective[channel]
+        } else {
+            &self.sky_rings[ring][channel]
+        };
+        correction.factors(tau, mu, 0.0).column
+    }
+}
 
 /// Per-frame lighting and water constants.
 #[derive(Clone, Debug)]
@@ -32,6 +124,9 @@ pub struct FrameLighting {
     pub sun_at_constant_depth: Option<(f64, Rgb)>,
     pub model: WaterModel,
     pub sky_method: SkyLightMethod,
+    /// The multiple-scattering correction reduced for this water and sun, when the model
+    /// asks for it and its calibration covers the water.
+    pub multiple_scattering: Option<FrameMultipleScattering>,
     /// Terms the frame skips, and why (reported with `--explain`).
     pub notes: Vec<String>,
 }
@@ -99,6 +194,14 @@ impl FrameLighting {
                     .to_owned(),
             );
         }
+        let correct =
+            model == WaterModel::QssMultipleScattering && multiple_scattering::applies_to(&water);
+        if model == WaterModel::QssMultipleScattering && !correct {
+            notes.push(
+                "model \"qss-ms\": the multiple-scattering correction is calibrated for BZ(0.87, 0.45) at n = 1.333 only; plain QSS is used for this water"
+                    .to_owned(),
+            );
+        }
         let n = water.refractive_index();
         let mu0 = sun.direction().z;
         let (sun_refracted, mu_sun_refracted, sun_irradiance_below) = if mu0 > 0.0 {
@@ -114,8 +217,25 @@ impl FrameLighting {
             (DVec3::NEG_Z, 1.0, Irradiance::ZERO)
         };
         let sky_below = RefractedSkyLight::build(&|d| sky.radiance(d), &water, sun.direction());
+        let multiple_scattering = correct.then(|| {
+            FrameMultipleScattering::new(
+                MultipleScattering::shipped(),
+                &water,
+                mu_sun_refracted,
+                &sky_below,
+                bottom_albedo,
+                constant_depth_m,
+            )
+        });
         let sky_at_depth = match (constant_depth_m, sky_method) {
-            (Some(depth), SkyLightMethod::Table) => Some(sky_below.at_depth(&water, depth)),
+            (Some(depth), SkyLightMethod::Table) => {
+                let factor = |c: usize, ring: usize, mu: f64, depth: f64| {
+                    multiple_scattering
+                        .as_ref()
+                        .map_or(1.0, |m| m.sky_column_factor(&water, c, ring, mu, depth))
+                };
+                Some(sky_below.at_depth(&water, depth, Some(&factor)))
+            }
             _ => None,
         };
         let sun_at_constant_depth = constant_depth_m.map(|depth| {
@@ -145,6 +265,7 @@ impl FrameLighting {
             sky_at_depth,
             model,
             sky_method,
+            multiple_scattering,
             notes,
         }
     }

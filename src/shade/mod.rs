@@ -2,14 +2,57 @@
 //! toward the camera. Linear RGB, no clamping (the sun's reflection is ~10⁵ × the sky).
 
 pub mod frame;
+pub mod spectral;
 pub mod surface;
 pub mod water;
 
 use crate::camera::PinholeCamera;
-use crate::radiometry::Rgb;
+use crate::radiometry::{Radiance, Rgb};
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
 pub use frame::FrameLighting;
-use glam::{DVec2, Vec2};
+pub use spectral::SpectralLighting;
+
+/// A frame's lighting: RGB (the default) or spectral bands converted to RGB.
+#[derive(Clone, Debug)]
+pub enum Lighting {
+    Rgb(Box<FrameLighting>),
+    Spectral(SpectralLighting),
+}
+
+impl Lighting {
+    #[inline]
+    pub fn water(&self, view: DVec3, normal: DVec3, depth_m: f64) -> Radiance {
+        match self {
+            Lighting::Rgb(f) => water::water_radiance(f, view, normal, depth_m),
+            Lighting::Spectral(s) => s.water(view, normal, depth_m),
+        }
+    }
+
+    #[inline]
+    pub fn surface(&self, normal: DVec3, albedo: Rgb) -> Radiance {
+        match self {
+            Lighting::Rgb(f) => surface::lambertian_radiance(f, normal, albedo),
+            Lighting::Spectral(s) => s.surface(normal, albedo),
+        }
+    }
+
+    #[inline]
+    pub fn environment(&self, direction: DVec3) -> Radiance {
+        match self {
+            Lighting::Rgb(f) => f.environment(direction),
+            Lighting::Spectral(s) => s.environment(direction),
+        }
+    }
+
+    /// Terms the frame skips, and why.
+    pub fn notes(&self) -> &[String] {
+        match self {
+            Lighting::Rgb(f) => &f.notes,
+            Lighting::Spectral(s) => s.notes(),
+        }
+    }
+}
+use glam::{DVec2, DVec3, Vec2};
 use rayon::prelude::*;
 
 /// Adds `weight` × the radiance of every sample of `gbuffer` into `accumulator` (row-major,
@@ -20,7 +63,7 @@ pub fn shade_into(
     gbuffer: &GBuffer,
     camera: &PinholeCamera,
     sample_offset: Vec2,
-    frame: &FrameLighting,
+    lighting: &Lighting,
     weight: f32,
     accumulator: &mut [[f32; 3]],
 ) {
@@ -34,24 +77,19 @@ pub fn shade_into(
                 let view = g.position.as_dvec3().normalize_or_zero();
                 let radiance = match g.kind {
                     SurfaceKind::Sky => None,
-                    SurfaceKind::Opaque => Some(surface::lambertian_radiance(
-                        frame,
-                        g.normal.as_dvec3(),
-                        Rgb(g.albedo.as_dvec3().to_array()),
-                    )),
-                    SurfaceKind::Water => Some(water::water_radiance(
-                        frame,
-                        view,
-                        g.normal.as_dvec3(),
-                        g.water_depth_m as f64,
-                    )),
+                    SurfaceKind::Opaque => Some(
+                        lighting.surface(g.normal.as_dvec3(), Rgb(g.albedo.as_dvec3().to_array())),
+                    ),
+                    SurfaceKind::Water => {
+                        Some(lighting.water(view, g.normal.as_dvec3(), g.water_depth_m as f64))
+                    }
                 };
                 let radiance = radiance.unwrap_or_else(|| {
                     let pixel = DVec2::new(
                         x as f64 + sample_offset.x as f64,
                         y as f64 + sample_offset.y as f64,
                     );
-                    frame.environment(camera.ray_direction(pixel))
+                    lighting.environment(camera.ray_direction(pixel))
                 });
                 for (o, v) in out.iter_mut().zip(radiance.rgb().to_f32()) {
                     *o += weight * v;

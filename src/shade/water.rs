@@ -4,6 +4,7 @@
 
 use super::frame::FrameLighting;
 use crate::optics::model::WaterModel;
+use crate::optics::multiple_scattering::Factors;
 use crate::optics::{bottom, fresnel, interface, paper, qss};
 use crate::radiometry::{Radiance, Rgb};
 use glam::DVec3;
@@ -44,7 +45,9 @@ pub fn water_radiance(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m
 /// Every term of the water's radiance toward the camera.
 pub fn water_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f64) -> WaterTerms {
     match frame.model {
-        WaterModel::Qss => corrected_terms(frame, view, normal, depth_m),
+        WaterModel::Qss | WaterModel::QssMultipleScattering => {
+            corrected_terms(frame, view, normal, depth_m)
+        }
         WaterModel::Paper => printed_terms(frame, view, normal, depth_m),
     }
 }
@@ -76,17 +79,30 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
 
     // I_w = I′_Q + I_PQ (eq. 13): the QSS column from sun and sky (eq. 8 corrected, E2/E3)
     // and the Lambertian bottom (eqs. 14–15 corrected, E4), both below the surface.
+    let ms = frame.multiple_scattering.as_ref();
     let collapsed = frame.sky_at_depth.as_ref().filter(|t| t.depth_m == depth_m);
     let (sky_column, sky_at_bottom) = match collapsed {
         Some(table) => (table.column_radiance(at), table.bottom_irradiance),
-        None => (
-            frame
-                .sky_below
-                .column_radiance(&frame.water, at, mu, depth_m, frame.sky_method),
-            frame
-                .sky_below
-                .irradiance_at_depth(&frame.water, depth_m, frame.sky_method),
-        ),
+        None => {
+            let factor = |c: usize, ring: usize, mu: f64, depth: f64| {
+                ms.map_or(1.0, |m| {
+                    m.sky_column_factor(&frame.water, c, ring, mu, depth)
+                })
+            };
+            (
+                frame.sky_below.column_radiance(
+                    &frame.water,
+                    at,
+                    mu,
+                    depth_m,
+                    frame.sky_method,
+                    Some(&factor),
+                ),
+                frame
+                    .sky_below
+                    .irradiance_at_depth(&frame.water, depth_m, frame.sky_method),
+            )
+        }
     };
     let cos_scatter_sun = frame.sun_refracted.dot(view_up);
     let sun_below = frame.sun_irradiance_below.rgb();
@@ -104,11 +120,48 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
             )
         })),
     };
+    // The relative azimuth of the refracted sun's and the view light's propagation, for the
+    // multiple-scattering correction (−1: the sun behind the viewer).
+    let cos_dphi = {
+        let (s, v) = (frame.sun_refracted, view_up);
+        let norm = (s.x * s.x + s.y * s.y).sqrt() * (v.x * v.x + v.y * v.y).sqrt();
+        if norm > 1e-12 {
+            ((s.x * v.x + s.y * v.y) / norm).clamp(-1.0, 1.0)
+        } else {
+            -1.0
+        }
+    };
     let mut column = Rgb::ZERO;
     let mut from_bottom = Rgb::ZERO;
     for c in 0..3 {
+        let tau = c_prime.0[c] * depth_m;
+        // The multiple-scattering correction (model qss-ms): factors on the sun's column and
+        // bottom terms, on the sky's bottom term, and the bottom–surface interreflection.
+        let (sun_factors, sky_bottom_factor, interreflection) = match ms {
+            None => (Factors::NONE, 1.0, 1.0),
+            Some(m) => match m
+                .at_constant_depth
+                .as_ref()
+                .filter(|d| d.depth_m == depth_m)
+            {
+                Some(d) => (
+                    d.sun[c].factors(mu, cos_dphi),
+                    d.sky[c].factors(mu, 0.0).bottom,
+                    d.interreflection.0[c],
+                ),
+                None => (
+                    m.sun[c].factors(tau, mu, cos_dphi),
+                    m.sky_effective[c].factors(tau, mu, 0.0).bottom,
+                    bottom::surface_bottom_interreflection(
+                        frame.bottom_albedo.0[c],
+                        m.internal_reflectance,
+                        tau,
+                    ),
+                ),
+            },
+        };
         let phase_sun = frame.water.phase(c).value(cos_scatter_sun);
-        column.0[c] = qss::column_radiance(
+        let sun_column = qss::column_radiance(
             b.0[c],
             c_prime.0[c],
             phase_sun,
@@ -116,14 +169,22 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
             frame.mu_sun_refracted,
             mu,
             depth_m,
-        ) + sky_column.0[c];
-        let at_bottom = sun_at_bottom.0[c] + sky_at_bottom.0[c];
-        from_bottom.0[c] = bottom::bottom_radiance(
+        );
+        column.0[c] = sun_column * sun_factors.column + sky_column.0[c];
+        let sun_bottom = bottom::bottom_radiance(
             frame.bottom_albedo.0[c],
             c_prime.0[c],
-            at_bottom,
+            sun_at_bottom.0[c],
             path_to_bottom,
         );
+        let sky_bottom = bottom::bottom_radiance(
+            frame.bottom_albedo.0[c],
+            c_prime.0[c],
+            sky_at_bottom.0[c],
+            path_to_bottom,
+        );
+        from_bottom.0[c] =
+            (sun_bottom * sun_factors.bottom + sky_bottom * sky_bottom_factor) * interreflection;
     }
     terms.column_below = Radiance(column);
     terms.bottom_below = Radiance(from_bottom);

@@ -32,15 +32,26 @@ pub struct SkyColour {
 
 impl SkyColour {
     pub fn new(zenith_cct_k: f64, horizon_cct_k: f64) -> SkyColour {
+        SkyColour::from_fn(|cos_theta| {
+            daylight_rgb(SkyColour::cct_at(zenith_cct_k, horizon_cct_k, cos_theta))
+        })
+    }
+
+    /// Any colour gradient: `colour(cosθ)` tabulated on the same nodes (a spectral render
+    /// passes the daylight spectrum's band values here).
+    pub fn from_fn(colour: impl Fn(f64) -> Rgb) -> SkyColour {
+        SkyColour {
+            table: (0..COLOUR_NODES)
+                .map(|k| colour(k as f64 / (COLOUR_NODES - 1) as f64))
+                .collect(),
+        }
+    }
+
+    /// The correlated colour temperature along the gradient from zenith to horizon (linear in
+    /// mired against 1 − cosθ), the model `new` tabulates.
+    pub fn cct_at(zenith_cct_k: f64, horizon_cct_k: f64, cos_theta: f64) -> f64 {
         let (zenith_mired, horizon_mired) = (1e6 / zenith_cct_k, 1e6 / horizon_cct_k);
-        let table = (0..COLOUR_NODES)
-            .map(|k| {
-                let cos_theta = k as f64 / (COLOUR_NODES - 1) as f64;
-                let mired = zenith_mired + (horizon_mired - zenith_mired) * (1.0 - cos_theta);
-                daylight_rgb(1e6 / mired)
-            })
-            .collect();
-        SkyColour { table }
+        1e6 / (zenith_mired + (horizon_mired - zenith_mired) * (1.0 - cos_theta.clamp(0.0, 1.0)))
     }
 
     /// Unit-luminance RGB at zenith cosine `cos_theta` (clamped to the upper hemisphere),

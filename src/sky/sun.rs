@@ -35,7 +35,20 @@ pub struct Sun {
 impl Sun {
     /// `normal_illuminance_lux` is the direct-beam illuminance on a plane facing the sun.
     pub fn new(zenith_rad: f64, azimuth_rad: f64, normal_illuminance_lux: f64, cct_k: f64) -> Sun {
-        let normal_irradiance = Irradiance(daylight_rgb(cct_k) * normal_illuminance_lux);
+        Sun::with_irradiance(
+            zenith_rad,
+            azimuth_rad,
+            Irradiance(daylight_rgb(cct_k) * normal_illuminance_lux),
+        )
+    }
+
+    /// A sun of a given beam irradiance per channel (or per spectral band of a spectral
+    /// render).
+    pub fn with_irradiance(
+        zenith_rad: f64,
+        azimuth_rad: f64,
+        normal_irradiance: Irradiance,
+    ) -> Sun {
         Sun {
             direction: direction_from_angles(zenith_rad, azimuth_rad),
             normal_irradiance,

@@ -187,11 +187,57 @@ impl SpectralBands {
     /// saturated albedos (pure sRGB primaries) get clamped (3 bands: 77 % of the cube is exact,
     /// 10 bands: 99 %); natural bottom albedos round-trip exactly with any band count.
     pub fn reflectance_from_rgb(&self, albedo: Rgb) -> Vec<f64> {
+        let weights = self.reflectance_weights();
+        weights
+            .iter()
+            .map(|w| (w[0] * albedo.0[0] + w[1] * albedo.0[1] + w[2] * albedo.0[2]).clamp(0.0, 1.0))
+            .collect()
+    }
+
+    /// The linear map behind [`Self::reflectance_from_rgb`], before clamping: band k's
+    /// reflectance is w_k · albedo. For callers that convert many albedos (one per pixel)
+    /// without allocating.
+    pub fn reflectance_weights(&self) -> Vec<[f64; 3]> {
+        let columns: [[f64; 3]; 3] = std::array::from_fn(|j| {
+            let mut unit = [0.0; 3];
+            unit[j] = 1.0;
+            solve3(self.albedo_system, unit).expect("checked in SpectralBands::new")
+        });
+        self.albedo_basis
+            .iter()
+            .map(|b| std::array::from_fn(|j| (0..3).map(|i| b[i] * columns[j][i]).sum()))
+            .collect()
+    }
+
+    /// The former direct solve, kept for the tests of the linear map.
+    #[cfg(test)]
+    fn reflectance_from_rgb_direct(&self, albedo: Rgb) -> Vec<f64> {
         let beta = solve3(self.albedo_system, albedo.0).expect("checked in SpectralBands::new");
         self.albedo_basis
             .iter()
             .map(|b| (beta[0] * b[0] + beta[1] * b[1] + beta[2] * b[2]).clamp(0.0, 1.0))
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod linear_map_tests {
+    use super::*;
+
+    #[test]
+    fn the_linear_map_equals_the_direct_solve() {
+        let bands = SpectralBands::new(31).unwrap();
+        for albedo in [
+            Rgb::new(0.1, 0.075, 0.05),
+            Rgb::new(0.5, 0.2, 0.8),
+            Rgb::new(0.9, 0.9, 0.1),
+        ] {
+            let a = bands.reflectance_from_rgb(albedo);
+            let b = bands.reflectance_from_rgb_direct(albedo);
+            for (x, y) in a.iter().zip(&b) {
+                assert!((x - y).abs() < 1e-12);
+            }
+        }
     }
 }
 

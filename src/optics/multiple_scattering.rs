@@ -1,0 +1,396 @@
+//! A multiple-scattering correction of the QSS water model, beyond the paper.
+//!
+//! QSS (eq. 8 corrected) keeps one order of scattering in a medium whose forward scattering
+//! is no scattering. It is within a few per cent of the full radiative transfer for clear
+//! water, but falls 20–60 % short for deep turbid water (X = b_b/(a + b_b) ≳ 0.03; see
+//! docs/accuracy.md). The correction multiplies the QSS column and bottom terms by ratios
+//! computed once by the Monte Carlo reference (src/reference) and shipped as data
+//! (`data/ms_correction.csv`, made by `tools/src/bin/make_ms_correction.rs`):
+//!
+//! L = k_column(X, s, μ0′, μ, cos Δφ) · L_column,QSS + k_bottom(…) · f_ir · L_bottom,QSS
+//!
+//! with s = τ′/(1 + τ′), τ′ = (a + b_b) z_d the QSS optical depth, μ0′ and μ the in-water
+//! source and view cosines and Δφ their relative azimuth. The ratios are interpolated
+//! multilinearly in (log X, s, μ0′, μ, cos Δφ), clamped to the table's range. They are
+//! calibrated for one phase function (the default particle lobe BZ(0.87, 0.45)) and n = 1.333;
+//! for any other water the correction is not applied (and `--explain` says so).
+//! f_ir = 1/(1 − R_b r_i t_d(τ′)²) is the light bouncing between the bottom and the underside
+//! of the surface (`bottom::surface_bottom_interreflection`), applied analytically with the
+//! scene's albedo; k_bottom, calibrated at albedo 0.1 with f_ir divided out, holds the rest.
+//! Multiple scattering between a bright bottom and turbid water beyond that is not in it.
+
+use std::sync::OnceLock;
+
+/// The lobe and refractive index the table was computed for.
+pub const CALIBRATED_E_F: f64 = 0.87;
+pub const CALIBRATED_E_B: f64 = 0.45;
+pub const CALIBRATED_REFRACTIVE_INDEX: f64 = 1.333;
+pub const BOTTOM_CALIBRATION_ALBEDO: f64 = 0.1;
+
+/// Table nodes.
+pub const X_NODES: &[f64] = &[
+    0.0003, 0.001, 0.003, 0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.22, 0.3, 0.4,
+];
+pub const DEPTH_NODES: &[f64] = &[0.0, 0.1, 0.25, 0.4, 0.55, 0.7, 0.82, 0.92, 1.0];
+pub const MU0_NODES: &[f64] = &[0.66, 0.76, 0.86, 0.94, 1.0];
+pub const MU_NODES: &[f64] = &[0.66, 0.76, 0.86, 0.94, 1.0];
+pub const COS_DPHI_NODES: &[f64] = &[-1.0, -0.5, 0.0, 0.5, 1.0];
+
+const DATA: &str = include_str!("data/ms_correction.csv");
+
+/// The parsed table.
+#[derive(Clone, Debug)]
+pub struct MultipleScattering {
+    column: Vec<f64>,
+    bottom: Vec<f64>,
+}
+
+/// The two correction factors at one point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Factors {
+    pub column: f64,
+    pub bottom: f64,
+}
+
+impl Factors {
+    pub const NONE: Factors = Factors {
+        column: 1.0,
+        bottom: 1.0,
+    };
+}
+
+const SHAPE: [usize; 5] = [
+    X_NODES.len(),
+    DEPTH_NODES.len(),
+    MU0_NODES.len(),
+    MU_NODES.len(),
+    COS_DPHI_NODES.len(),
+];
+
+fn flat_index(i: [usize; 5]) -> usize {
+    (((i[0] * SHAPE[1] + i[1]) * SHAPE[2] + i[2]) * SHAPE[3] + i[3]) * SHAPE[4] + i[4]
+}
+
+/// Index of the node interval containing `v` and the weight of its upper node (clamped).
+fn locate(nodes: &[f64], v: f64) -> (usize, f64) {
+    if v <= nodes[0] {
+        return (0, 0.0);
+    }
+    let last = nodes.len() - 1;
+    if v >= nodes[last] {
+        return (last - 1, 1.0);
+    }
+    let i = nodes.partition_point(|&n| n <= v) - 1;
+    (i, (v - nodes[i]) / (nodes[i + 1] - nodes[i]))
+}
+
+impl MultipleScattering {
+    /// The shipped table (parsed once).
+    pub fn shipped() -> &'static MultipleScattering {
+        static TABLE: OnceLock<MultipleScattering> = OnceLock::new();
+        TABLE.get_or_init(|| {
+            MultipleScattering::parse(DATA).expect("the shipped correction table parses")
+        })
+    }
+
+    /// Parses the CSV written by the generator.
+    pub fn parse(text: &str) -> Result<MultipleScattering, String> {
+        let len: usize = SHAPE.iter().product();
+        let mut column = vec![f64::NAN; len];
+        let mut bottom = vec![f64::NAN; len];
+        let node = |nodes: &[f64], v: f64, what: &str, line: usize| {
+            nodes
+                .iter()
+                .position(|n| (n - v).abs() < 1e-9)
+                .ok_or_else(|| format!("line {line}: {what} = {v} is not a table node"))
+        };
+        for (number, line) in text.lines().enumerate() {
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') || line.starts_with("x,") {
+                continue;
+            }
+            let values: Vec<f64> = line
+                .split(',')
+                .map(|v| {
+                    v.parse::<f64>()
+                        .map_err(|e| format!("line {}: {e}", number + 1))
+                })
+                .collect::<Result<_, _>>()?;
+            let [x, s, mu0, mu, cos_dphi, k_column, _, k_bottom, _] = values[..] else {
+                return Err(format!("line {}: expected 9 values", number + 1));
+            };
+            let index = flat_index([
+                node(X_NODES, x, "x", number + 1)?,
+                node(DEPTH_NODES, s, "s", number + 1)?,
+                node(MU0_NODES, mu0, "mu0", number + 1)?,
+                node(MU_NODES, mu, "mu", number + 1)?,
+                node(COS_DPHI_NODES, cos_dphi, "cos_dphi", number + 1)?,
+            ]);
+            column[index] = k_column;
+            bottom[index] = k_bottom;
+        }
+        if let Some(missing) = column.iter().position(|v| v.is_nan()) {
+            return Err(format!("the table misses node {missing} of {len}"));
+        }
+        Ok(MultipleScattering { column, bottom })
+    }
+
+    /// The factors for QSS albedo `x`, optical depth `tau` (may be ∞), source and view
+    /// cosines and the cosine of their relative azimuth.
+    pub fn factors(&self, x: f64, tau: f64, mu0: f64, mu: f64, cos_dphi: f64) -> Factors {
+        let s = if tau.is_infinite() {
+            1.0
+        } else {
+            tau / (1.0 + tau)
+        };
+        let log_nodes: [f64; X_NODES.len()] = std::array::from_fn(|i| X_NODES[i].ln());
+        let axes = [
+            locate(&log_nodes, x.max(1e-12).ln()),
+            locate(DEPTH_NODES, s),
+            locate(MU0_NODES, mu0),
+            locate(MU_NODES, mu),
+            locate(COS_DPHI_NODES, cos_dphi),
+        ];
+        let (mut column, mut bottom) = (0.0, 0.0);
+        for corner in 0..32usize {
+            let mut weight = 1.0;
+            let mut index = [0usize; 5];
+            for (axis, &(i, f)) in axes.iter().enumerate() {
+                let upper = (corner >> axis) & 1 == 1;
+                index[axis] = i + upper as usize;
+                weight *= if upper { f } else { 1.0 - f };
+            }
+            if weight == 0.0 {
+                continue;
+            }
+            let k = flat_index(index);
+            column += weight * self.column[k];
+            bottom += weight * self.bottom[k];
+        }
+        Factors { column, bottom }
+    }
+}
+
+/// The table reduced for one water (its X) and one collimated source (its μ0′): factors over
+/// (s, μ, cos Δφ), for per-frame use. Multilinear interpolation is separable, so this gives
+/// exactly what [`MultipleScattering::factors`] gives, at an eighth of the cost per lookup.
+#[derive(Clone, Debug)]
+pub struct SourceCorrection {
+    column: Vec<f64>,
+    bottom: Vec<f64>,
+}
+
+const REDUCED: [usize; 3] = [DEPTH_NODES.len(), MU_NODES.len(), COS_DPHI_NODES.len()];
+
+impl MultipleScattering {
+    pub fn for_source(&self, x: f64, mu0: f64) -> SourceCorrection {
+        let mut column = Vec::with_capacity(REDUCED.iter().product());
+        let mut bottom = Vec::with_capacity(column.capacity());
+        for &s in DEPTH_NODES {
+            let tau = if s >= 1.0 {
+                f64::INFINITY
+            } else {
+                s / (1.0 - s)
+            };
+            for &mu in MU_NODES {
+                for &cos_dphi in COS_DPHI_NODES {
+                    let f = self.factors(x, tau, mu0, mu, cos_dphi);
+                    column.push(f.column);
+                    bottom.push(f.bottom);
+                }
+            }
+        }
+        SourceCorrection { column, bottom }
+    }
+
+    /// The table reduced for one water and diffuse light arriving at refracted cosine μ0′
+    /// from every azimuth (a ring of sky): the factors averaged over the relative azimuth,
+    /// so the result does not depend on the cos Δφ it is looked up at.
+    pub fn for_diffuse(&self, x: f64, mu0: f64) -> SourceCorrection {
+        let mut column = Vec::with_capacity(REDUCED.iter().product());
+        let mut bottom = Vec::with_capacity(column.capacity());
+        for &s in DEPTH_NODES {
+            let tau = if s >= 1.0 {
+                f64::INFINITY
+            } else {
+                s / (1.0 - s)
+            };
+            for &mu in MU_NODES {
+                let f = self.factors_azimuth_mean(x, tau, mu0, mu);
+                for _ in COS_DPHI_NODES {
+                    column.push(f.column);
+                    bottom.push(f.bottom);
+                }
+            }
+        }
+        SourceCorrection { column, bottom }
+    }
+
+    /// The factors averaged over the relative azimuth (for diffuse sky light, whose patches
+    /// come from every azimuth).
+    pub fn factors_azimuth_mean(&self, x: f64, tau: f64, mu0: f64, mu: f64) -> Factors {
+        const STEPS: usize = 16;
+        let (mut column, mut bottom) = (0.0, 0.0);
+        for k in 0..STEPS {
+            let phi = std::f64::consts::PI * (k as f64 + 0.5) / STEPS as f64;
+            let f = self.factors(x, tau, mu0, mu, phi.cos());
+            column += f.column;
+            bottom += f.bottom;
+        }
+        Factors {
+            column: column / STEPS as f64,
+            bottom: bottom / STEPS as f64,
+        }
+    }
+}
+
+impl SourceCorrection {
+    #[inline]
+    pub fn factors(&self, tau: f64, mu: f64, cos_dphi: f64) -> Factors {
+        let s = if tau.is_infinite() {
+            1.0
+        } else {
+            tau / (1.0 + tau)
+        };
+        let axes = [
+            locate(DEPTH_NODES, s),
+            locate(MU_NODES, mu),
+            locate(COS_DPHI_NODES, cos_dphi),
+        ];
+        let (mut column, mut bottom) = (0.0, 0.0);
+        for corner in 0..8usize {
+            let mut weight = 1.0;
+            let mut index = [0usize; 3];
+            for (axis, &(i, f)) in axes.iter().enumerate() {
+                let upper = (corner >> axis) & 1 == 1;
+                index[axis] = i + upper as usize;
+                weight *= if upper { f } else { 1.0 - f };
+            }
+            let k = (index[0] * REDUCED[1] + index[1]) * REDUCED[2] + index[2];
+            column += weight * self.column[k];
+            bottom += weight * self.bottom[k];
+        }
+        Factors { column, bottom }
+    }
+}
+
+/// The table reduced further for one depth: factors over (μ, cos Δφ), bilinear.
+#[derive(Clone, Debug)]
+pub struct DepthCorrection {
+    column: Vec<f64>,
+    bottom: Vec<f64>,
+}
+
+impl SourceCorrection {
+    pub fn at_depth(&self, tau: f64) -> DepthCorrection {
+        let mut column = Vec::with_capacity(MU_NODES.len() * COS_DPHI_NODES.len());
+        let mut bottom = Vec::with_capacity(column.capacity());
+        for &mu in MU_NODES {
+            for &c in COS_DPHI_NODES {
+                let f = self.factors(tau, mu, c);
+                column.push(f.column);
+                bottom.push(f.bottom);
+            }
+        }
+        DepthCorrection { column, bottom }
+    }
+}
+
+impl DepthCorrection {
+    #[inline]
+    pub fn factors(&self, mu: f64, cos_dphi: f64) -> Factors {
+        let (i, fi) = locate(MU_NODES, mu);
+        let (j, fj) = locate(COS_DPHI_NODES, cos_dphi);
+        let n = COS_DPHI_NODES.len();
+        let at = |t: &[f64]| {
+            let lo = t[i * n + j] * (1.0 - fj) + t[i * n + j + 1] * fj;
+            let hi = t[(i + 1) * n + j] * (1.0 - fj) + t[(i + 1) * n + j + 1] * fj;
+            lo * (1.0 - fi) + hi * fi
+        };
+        Factors {
+            column: at(&self.column),
+            bottom: at(&self.bottom),
+        }
+    }
+}
+
+/// Whether the shipped table applies to a water: the calibrated lobe in every channel and
+/// the calibrated refractive index (within 0.01).
+pub fn applies_to(water: &super::water::WaterOptics) -> bool {
+    let lobe = super::phase::PhaseFunction::beardsley_zaneveld(CALIBRATED_E_F, CALIBRATED_E_B)
+        .expect("valid lobe");
+    (water.refractive_index() - CALIBRATED_REFRACTIVE_INDEX).abs() <= 0.01
+        && (0..3).all(|c| *water.phase(c) == lobe)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn synthetic() -> MultipleScattering {
+        // A table whose ratios are a known multilinear function of the node coordinates.
+        let mut text = String::new();
+        for &x in X_NODES {
+            for &s in DEPTH_NODES {
+                for &mu0 in MU0_NODES {
+                    for &mu in MU_NODES {
+                        for &c in COS_DPHI_NODES {
+                            let k = 1.0 + 0.1 * x.ln() + 0.2 * s + 0.3 * mu0 + 0.4 * mu + 0.05 * c;
+                            text.push_str(&format!("{x},{s},{mu0},{mu},{c},{k},0,{},0\n", 2.0 * k));
+                        }
+                    }
+                }
+            }
+        }
+        MultipleScattering::parse(&text).unwrap()
+    }
+
+    #[test]
+    fn interpolation_is_exact_for_multilinear_data_and_clamps_outside() {
+        let t = synthetic();
+        let f = t.factors(0.05, 1.5, 0.8, 0.9, -0.3);
+        let s = 1.5 / 2.5;
+        let expected = 1.0 + 0.1 * 0.05f64.ln() + 0.2 * s + 0.3 * 0.8 + 0.4 * 0.9 - 0.05 * 0.3;
+        assert!((f.column - expected).abs() < 1e-12, "{f:?} vs {expected}");
+        assert!((f.bottom - 2.0 * expected).abs() < 1e-12);
+        let below = t.factors(1e-9, 0.0, 0.66, 0.66, -1.0);
+        let at_edge = t.factors(X_NODES[0], 0.0, 0.66, 0.66, -1.0);
+        assert_eq!(below, at_edge, "clamped below the first X node");
+        let reduced = t.for_source(0.05, 0.8).factors(1.5, 0.9, -0.3);
+        assert!(
+            (reduced.column - f.column).abs() < 1e-12,
+            "the per-source reduction is exact"
+        );
+    }
+
+    #[test]
+    fn the_shipped_table_is_complete_and_physical() {
+        let t = MultipleScattering::shipped();
+        // Zero depth: nothing to correct. Clear water: almost nothing.
+        assert_eq!(t.factors(0.1, 0.0, 0.8, 0.9, -1.0), Factors::NONE);
+        let clear = t.factors(0.0003, f64::INFINITY, 0.9, 0.95, -1.0);
+        assert!((clear.column - 1.0).abs() < 0.03, "{clear:?}");
+        // Deep water: from X ≈ 0.01 on, QSS misses more multiple scattering the more turbid
+        // the water (below, it is within a few per cent either way, physics.md §8.4).
+        for x in [0.0003, 0.001, 0.003, 0.01] {
+            let k = t.factors(x, f64::INFINITY, 0.86, 0.94, -1.0).column;
+            assert!((k - 1.0).abs() < 0.03, "clear water X = {x}: {k}");
+        }
+        let mut previous = 0.0;
+        for x in [0.01, 0.04, 0.1, 0.2, 0.4] {
+            let k = t.factors(x, f64::INFINITY, 0.86, 0.94, -1.0).column;
+            assert!(k > previous, "k_column not increasing at X = {x}: {k}");
+            previous = k;
+        }
+        assert!(
+            previous > 2.0,
+            "deep turbid water: QSS is low by more than half ({previous})"
+        );
+    }
+
+    #[test]
+    fn a_table_with_a_missing_node_is_refused() {
+        assert!(MultipleScattering::parse("0.1,0,0.66,0.66,-1,1,0,1,0\n").is_err());
+        assert!(MultipleScattering::parse("0.123,0,0.66,0.66,-1,1,0,1,0\n").is_err());
+    }
+}

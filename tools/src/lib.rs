@@ -1,0 +1,1 @@
+//! Generators of the data tables aquatint ships; see `src/bin/`.
