@@ -63,6 +63,18 @@ fn per_sample(c: &mut Criterion) {
     let mut group = c.benchmark_group("water model, 1024 RGB samples");
     for (name, model, method, constant) in [
         (
+            "qss-ms (multiple-scattering correction), frame's depth",
+            WaterModel::QssMultipleScattering,
+            SkyLightMethod::Table,
+            Some(8.0),
+        ),
+        (
+            "qss-ms, depth per sample",
+            WaterModel::QssMultipleScattering,
+            SkyLightMethod::Table,
+            None,
+        ),
+        (
             "qss, sky table collapsed for the frame's depth",
             WaterModel::Qss,
             SkyLightMethod::Table,

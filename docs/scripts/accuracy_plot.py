@@ -6,7 +6,13 @@ evaluation against its error relative to the Monte Carlo reference (median and w
 table), and for the reference itself its time per case against its own standard error.
 
     cargo run --release -- validate --json > docs/data/validate.json
-    python3 docs/scripts/accuracy_plot.py docs/data/validate.json docs/images/accuracy.png
+    for n in 10000 100000 1000000; do
+        cargo run --release -- validate --quick --photons $n --json > docs/data/validate-quick-$n.json
+    done
+    python3 docs/scripts/accuracy_plot.py docs/data/validate.json docs/images/accuracy.png docs/data/validate-quick-*.json
+
+The extra files add the Monte Carlo reference at other photon counts (its time per case
+against its median standard error).
 
 Needs matplotlib (pip install matplotlib).
 """
@@ -20,7 +26,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def main(source, target):
+def main(source, target, extra):
     data = json.load(open(source))
     cases = data["cases"]
     models = [m["model"] for m in cases[0]["models"]]
@@ -33,10 +39,16 @@ def main(source, target):
         median, worst = statistics.median(errors), max(errors)
         colour = colours.get(name, "black")
         ax.errorbar([time], [median], yerr=[[0], [worst - median]], fmt="o", color=colour, capsize=4, label=f"{name}: median {median:.1f} %, worst {worst:.0f} %")
-    mc_time = statistics.median(c["reference"]["seconds"] * 1e9 for c in cases)
-    mc_error = statistics.median(100 * c["reference"]["standard_error"] / c["reference"]["r_rs"] for c in cases)
-    photons = cases[0]["reference"]["photons"]
-    ax.plot([mc_time], [mc_error], "s", color="black", label=f"Monte Carlo, {photons:.0e} photons: median σ {mc_error:.2f} %")
+    points = []
+    # One curve over one set of cases: the extra (quick-table) runs if given, else the main one.
+    runs = [json.load(open(path))["cases"] for path in extra] or [cases]
+    for run in runs:
+        mc_time = statistics.median(c["reference"]["seconds"] * 1e9 for c in run)
+        mc_error = statistics.median(100 * c["reference"]["standard_error"] / c["reference"]["r_rs"] for c in run)
+        points.append((run[0]["reference"]["photons"], mc_time, mc_error))
+    points.sort()
+    ax.plot([p[1] for p in points], [p[2] for p in points], "s-", color="black",
+            label="Monte Carlo, quick table (σ at " + ", ".join(f"{p[0]:.0e}" for p in points) + " photons)")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("time per evaluation, one channel [ns]  (Monte Carlo: per case)")
@@ -51,4 +63,4 @@ def main(source, target):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    main(sys.argv[1], sys.argv[2], sys.argv[3:])

@@ -296,11 +296,35 @@ impl SourceCorrection {
     }
 }
 
+/// Where a view falls in a [`DepthCorrection`]: found once per sample and shared by every
+/// channel and source.
+#[derive(Clone, Copy, Debug)]
+pub struct ViewCell {
+    i: usize,
+    fi: f64,
+    j: usize,
+    fj: f64,
+}
+
+impl ViewCell {
+    #[inline]
+    pub fn new(mu: f64, cos_dphi: f64) -> ViewCell {
+        let (i, fi) = locate(MU_NODES, mu);
+        let (j, fj) = locate(COS_DPHI_NODES, cos_dphi);
+        ViewCell { i, fi, j, fj }
+    }
+}
+
 impl DepthCorrection {
     #[inline]
     pub fn factors(&self, mu: f64, cos_dphi: f64) -> Factors {
-        let (i, fi) = locate(MU_NODES, mu);
-        let (j, fj) = locate(COS_DPHI_NODES, cos_dphi);
+        self.factors_in(ViewCell::new(mu, cos_dphi))
+    }
+
+    /// As [`Self::factors`], for a view located beforehand.
+    #[inline]
+    pub fn factors_in(&self, cell: ViewCell) -> Factors {
+        let ViewCell { i, fi, j, fj } = cell;
         let n = COS_DPHI_NODES.len();
         let at = |t: &[f64]| {
             let lo = t[i * n + j] * (1.0 - fj) + t[i * n + j + 1] * fj;

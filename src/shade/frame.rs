@@ -102,6 +102,81 @@ impl FrameMultipleScattering {
     }
 }
 
+/// Nodes of the per-frame tables over the in-water view cosine μ ∈ [0, 1].
+pub const PATH_NODES: usize = 1025;
+
+/// The depth-dependent factors of the column and bottom terms for one depth, tabulated over
+/// the view cosine μ, so a sample pays two interpolations instead of an expm1 and an exp per
+/// channel. Linear interpolation on 1025 nodes keeps the column's path factor within 3e-5 of
+/// the closed form for μ ≥ 0.1 (1e-6 for μ ≥ 0.66, the views of flat water), and the bottom's
+/// attenuation within 1e-4 wherever it exceeds 0.01 (where it is smaller, the bottom cannot
+/// be seen; both checked in the tests).
+#[derive(Clone, Debug)]
+pub struct ConstantDepth {
+    pub depth_m: f64,
+    /// Sun irradiance reaching the bottom.
+    pub sun_at_bottom: Rgb,
+    /// g(μ) = column_radiance(1, c′, 1, 1, μ0′, μ, z_d): the sun column's path factor.
+    sun_path: [Vec<f64>; 3],
+    /// e^{−c′ z_d/μ}: the bottom's attenuation on the way up.
+    view_attenuation: [Vec<f64>; 3],
+}
+
+impl ConstantDepth {
+    fn new(water: &WaterOptics, depth_m: f64, mu_sun: f64, sun_below: Rgb) -> ConstantDepth {
+        let c_prime = water.qss_attenuation();
+        let mu_at = |k: usize| k as f64 / (PATH_NODES - 1) as f64;
+        ConstantDepth {
+            depth_m,
+            sun_at_bottom: Rgb(std::array::from_fn(|c| {
+                crate::optics::bottom::attenuated_to_depth(
+                    sun_below.0[c],
+                    c_prime.0[c],
+                    mu_sun,
+                    depth_m,
+                )
+            })),
+            sun_path: std::array::from_fn(|c| {
+                (0..PATH_NODES)
+                    .map(|k| {
+                        crate::optics::qss::column_radiance(
+                            1.0,
+                            c_prime.0[c],
+                            1.0,
+                            1.0,
+                            mu_sun,
+                            mu_at(k),
+                            depth_m,
+                        )
+                    })
+                    .collect()
+            }),
+            view_attenuation: std::array::from_fn(|c| {
+                (0..PATH_NODES)
+                    .map(|k| {
+                        let path = crate::optics::bottom::flat_bottom_path(depth_m, mu_at(k));
+                        if path.is_infinite() {
+                            0.0
+                        } else {
+                            (-c_prime.0[c] * path).exp()
+                        }
+                    })
+                    .collect()
+            }),
+        }
+    }
+
+    /// (g(μ), e^{−c′ z_d/μ}) for channel `c`.
+    #[inline]
+    pub fn at(&self, c: usize, mu: f64) -> (f64, f64) {
+        let x = mu.clamp(0.0, 1.0) * (PATH_NODES - 1) as f64;
+        let k = (x as usize).min(PATH_NODES - 2);
+        let f = x - k as f64;
+        let lerp = |t: &[f64]| t[k] + (t[k + 1] - t[k]) * f;
+        (lerp(&self.sun_path[c]), lerp(&self.view_attenuation[c]))
+    }
+}
+
 /// Per-frame lighting and water constants.
 #[derive(Clone, Debug)]
 pub struct FrameLighting {
@@ -120,8 +195,9 @@ pub struct FrameLighting {
     pub sky_below: RefractedSkyLight,
     /// The exact sky terms collapsed for the scene's one bottom depth, when it has one.
     pub sky_at_depth: Option<SkyLightAtDepth>,
-    /// Sun irradiance reaching the bottom at the scene's one depth, when it has one.
-    pub sun_at_constant_depth: Option<(f64, Rgb)>,
+    /// Everything that depends on the bottom depth but not on the view, for the scene's one
+    /// depth, when it has one.
+    pub constant_depth: Option<ConstantDepth>,
     pub model: WaterModel,
     pub sky_method: SkyLightMethod,
     /// The multiple-scattering correction reduced for this water and sun, when the model
@@ -238,21 +314,11 @@ impl FrameLighting {
             }
             _ => None,
         };
-        let sun_at_constant_depth = constant_depth_m.map(|depth| {
-            let c_prime = water.qss_attenuation();
-            let below = sun_irradiance_below.rgb();
-            let at_bottom = Rgb(std::array::from_fn(|c| {
-                crate::optics::bottom::attenuated_to_depth(
-                    below.0[c],
-                    c_prime.0[c],
-                    mu_sun_refracted,
-                    depth,
-                )
-            }));
-            (depth, at_bottom)
+        let constant_depth = constant_depth_m.map(|depth| {
+            ConstantDepth::new(&water, depth, mu_sun_refracted, sun_irradiance_below.rgb())
         });
         FrameLighting {
-            sun_at_constant_depth,
+            constant_depth,
             sun,
             sky_horizontal_irradiance: horizontal_irradiance(&sky),
             sky,
@@ -302,4 +368,48 @@ fn horizontal_irradiance(sky: &Sky) -> Irradiance {
         }
     }
     total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn depth_tables_match_the_closed_forms() {
+        // The claims of ConstantDepth's docs.
+        let water = WaterOptics::new(
+            1.333,
+            Rgb::new(0.38, 0.074, 0.037),
+            Rgb::new(0.034, 0.035, 0.037),
+            0.87,
+            0.45,
+        )
+        .unwrap();
+        for depth in [0.3, 2.0, 8.0, 40.0] {
+            let table = ConstantDepth::new(&water, depth, 0.8, Rgb::ONE);
+            for k in 0..=900 {
+                let mu = 0.1 + 0.9 * k as f64 / 900.0;
+                for c in 0..3 {
+                    let cp = water.qss_attenuation().0[c];
+                    let (path, attenuation) = table.at(c, mu);
+                    let exact_path =
+                        crate::optics::qss::column_radiance(1.0, cp, 1.0, 1.0, 0.8, mu, depth);
+                    let exact_attenuation = (-cp * depth / mu).exp();
+                    let bound = if mu >= 0.66 { 1e-6 } else { 3e-5 };
+                    assert!(
+                        (path / exact_path - 1.0).abs() < bound,
+                        "{depth} m μ {mu}: path {path} vs {exact_path}"
+                    );
+                    if exact_attenuation > 0.01 {
+                        assert!(
+                            (attenuation / exact_attenuation - 1.0).abs() < 1e-4,
+                            "{depth} m μ {mu}: attenuation"
+                        );
+                    } else {
+                        assert!(attenuation < 0.0101, "{depth} m μ {mu}: small stays small");
+                    }
+                }
+            }
+        }
+    }
 }

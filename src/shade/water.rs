@@ -4,7 +4,7 @@
 
 use super::frame::FrameLighting;
 use crate::optics::model::WaterModel;
-use crate::optics::multiple_scattering::Factors;
+use crate::optics::multiple_scattering::{Factors, ViewCell};
 use crate::optics::{bottom, fresnel, interface, paper, qss};
 use crate::radiometry::{Radiance, Rgb};
 use glam::DVec3;
@@ -109,9 +109,13 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
     let b = frame.water.scattering();
     let c_prime = frame.water.qss_attenuation();
     let path_to_bottom = bottom::flat_bottom_path(depth_m, mu);
-    let sun_at_bottom = match frame.sun_at_constant_depth {
-        Some((depth, at_bottom)) if depth == depth_m => at_bottom,
-        _ => Rgb(std::array::from_fn(|c| {
+    let constant = frame
+        .constant_depth
+        .as_ref()
+        .filter(|d| d.depth_m == depth_m);
+    let sun_at_bottom = match constant {
+        Some(d) => d.sun_at_bottom,
+        None => Rgb(std::array::from_fn(|c| {
             bottom::attenuated_to_depth(
                 sun_below.0[c],
                 c_prime.0[c],
@@ -131,6 +135,9 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
             -1.0
         }
     };
+    // Located once for every channel (the correction's view cells, for the frame's depth).
+    let sun_cell = ViewCell::new(mu, cos_dphi);
+    let sky_cell = ViewCell::new(mu, 0.0);
     let mut column = Rgb::ZERO;
     let mut from_bottom = Rgb::ZERO;
     for c in 0..3 {
@@ -145,8 +152,8 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
                 .filter(|d| d.depth_m == depth_m)
             {
                 Some(d) => (
-                    d.sun[c].factors(mu, cos_dphi),
-                    d.sky[c].factors(mu, 0.0).bottom,
+                    d.sun[c].factors_in(sun_cell),
+                    d.sky[c].factors_in(sky_cell).bottom,
                     d.interreflection.0[c],
                 ),
                 None => (
@@ -161,28 +168,43 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
             },
         };
         let phase_sun = frame.water.phase(c).value(cos_scatter_sun);
-        let sun_column = qss::column_radiance(
-            b.0[c],
-            c_prime.0[c],
-            phase_sun,
-            sun_below.0[c],
-            frame.mu_sun_refracted,
-            mu,
-            depth_m,
-        );
+        // The closed forms of `qss::column_radiance` and `bottom::bottom_radiance`, with their
+        // depth-dependent factors from the frame's tables when the depth is the frame's.
+        let (sun_column, sun_bottom, sky_bottom) = match constant {
+            Some(d) => {
+                let (path, attenuation) = d.at(c, mu);
+                let lambert = frame.bottom_albedo.0[c] * std::f64::consts::FRAC_1_PI * attenuation;
+                (
+                    b.0[c] * phase_sun * sun_below.0[c] * path,
+                    lambert * sun_at_bottom.0[c],
+                    lambert * sky_at_bottom.0[c],
+                )
+            }
+            None => (
+                qss::column_radiance(
+                    b.0[c],
+                    c_prime.0[c],
+                    phase_sun,
+                    sun_below.0[c],
+                    frame.mu_sun_refracted,
+                    mu,
+                    depth_m,
+                ),
+                bottom::bottom_radiance(
+                    frame.bottom_albedo.0[c],
+                    c_prime.0[c],
+                    sun_at_bottom.0[c],
+                    path_to_bottom,
+                ),
+                bottom::bottom_radiance(
+                    frame.bottom_albedo.0[c],
+                    c_prime.0[c],
+                    sky_at_bottom.0[c],
+                    path_to_bottom,
+                ),
+            ),
+        };
         column.0[c] = sun_column * sun_factors.column + sky_column.0[c];
-        let sun_bottom = bottom::bottom_radiance(
-            frame.bottom_albedo.0[c],
-            c_prime.0[c],
-            sun_at_bottom.0[c],
-            path_to_bottom,
-        );
-        let sky_bottom = bottom::bottom_radiance(
-            frame.bottom_albedo.0[c],
-            c_prime.0[c],
-            sky_at_bottom.0[c],
-            path_to_bottom,
-        );
         from_bottom.0[c] =
             (sun_bottom * sun_factors.bottom + sky_bottom * sky_bottom_factor) * interreflection;
     }
