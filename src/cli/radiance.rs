@@ -80,19 +80,23 @@ pub struct RadianceArgs {
     json: bool,
 }
 
-fn triple(flag: &str, text: &str) -> anyhow::Result<[f64; 3]> {
+/// `N` comma-separated numbers, e.g. "R,G,B"; `layout` names them in the message.
+fn numbers<const N: usize>(flag: &str, text: &str, layout: &str) -> anyhow::Result<[f64; N]> {
     let values: Vec<f64> = text
         .split(',')
         .map(|s| s.trim().parse::<f64>())
         .collect::<Result<_, _>>()
-        .with_context(|| format!("{flag} {text}: expected three numbers R,G,B"))?;
-    match values.as_slice() {
-        [r, g, b] => Ok([*r, *g, *b]),
-        _ => bail!(
-            "{flag} {text}: expected three numbers R,G,B, got {}",
-            values.len()
-        ),
-    }
+        .with_context(|| format!("{flag} {text}: expected {N} numbers {layout}"))?;
+    values.try_into().map_err(|v: Vec<f64>| {
+        anyhow::anyhow!(
+            "{flag} {text}: expected {N} numbers {layout}, got {}",
+            v.len()
+        )
+    })
+}
+
+fn triple(flag: &str, text: &str) -> anyhow::Result<[f64; 3]> {
+    numbers(flag, text, "R,G,B")
 }
 
 fn inputs(args: &RadianceArgs) -> anyhow::Result<RadianceInputs> {
@@ -119,18 +123,8 @@ fn inputs(args: &RadianceArgs) -> anyhow::Result<RadianceInputs> {
     let phase = match &args.phase {
         Some(t) if t == "molecular" => PhaseSpec::Molecular,
         Some(t) => {
-            let v: Vec<f64> = t
-                .split(',')
-                .map(|s| s.trim().parse::<f64>())
-                .collect::<Result<_, _>>()
-                .with_context(|| format!("--phase {t}: expected EF,EB or molecular"))?;
-            match v.as_slice() {
-                [e_f, e_b] => PhaseSpec::BeardsleyZaneveld {
-                    e_f: *e_f,
-                    e_b: *e_b,
-                },
-                _ => bail!("--phase {t}: expected two numbers EF,EB or molecular"),
-            }
+            let [e_f, e_b] = numbers("--phase", t, "EF,EB (or molecular)")?;
+            PhaseSpec::BeardsleyZaneveld { e_f, e_b }
         }
         None => preset.map_or(
             PhaseSpec::BeardsleyZaneveld {

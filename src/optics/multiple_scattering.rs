@@ -84,6 +84,54 @@ fn locate(nodes: &[f64], v: f64) -> (usize, f64) {
     (i, (v - nodes[i]) / (nodes[i + 1] - nodes[i]))
 }
 
+/// The optical depth τ′ of a depth node s = τ′/(1 + τ′) (s = 1 is infinitely deep).
+pub fn depth_of_node(s: f64) -> f64 {
+    if s >= 1.0 {
+        f64::INFINITY
+    } else {
+        s / (1.0 - s)
+    }
+}
+
+/// The depth coordinate s = τ′/(1 + τ′) of an optical depth.
+fn node_of_depth(tau: f64) -> f64 {
+    if tau.is_infinite() {
+        1.0
+    } else {
+        tau / (1.0 + tau)
+    }
+}
+
+/// Multilinear interpolation of the column and bottom tables, which share one row-major grid
+/// of `shape`, at the located `axes` (interval index and weight of the upper node per axis).
+#[inline]
+fn interpolate<const N: usize>(
+    axes: &[(usize, f64); N],
+    shape: &[usize; N],
+    column: &[f64],
+    bottom: &[f64],
+) -> Factors {
+    let (mut c, mut b) = (0.0, 0.0);
+    for corner in 0..(1usize << N) {
+        let mut weight = 1.0;
+        let mut k = 0;
+        for axis in 0..N {
+            let (i, f) = axes[axis];
+            let upper = (corner >> axis) & 1 == 1;
+            k = k * shape[axis] + i + upper as usize;
+            weight *= if upper { f } else { 1.0 - f };
+        }
+        if weight != 0.0 {
+            c += weight * column[k];
+            b += weight * bottom[k];
+        }
+    }
+    Factors {
+        column: c,
+        bottom: b,
+    }
+}
+
 impl MultipleScattering {
     /// The shipped table (parsed once).
     pub fn shipped() -> &'static MultipleScattering {
@@ -138,36 +186,31 @@ impl MultipleScattering {
     /// The factors for QSS albedo `x`, optical depth `tau` (may be ∞), source and view
     /// cosines and the cosine of their relative azimuth.
     pub fn factors(&self, x: f64, tau: f64, mu0: f64, mu: f64, cos_dphi: f64) -> Factors {
-        let s = if tau.is_infinite() {
-            1.0
-        } else {
-            tau / (1.0 + tau)
-        };
         let log_nodes: [f64; X_NODES.len()] = std::array::from_fn(|i| X_NODES[i].ln());
         let axes = [
             locate(&log_nodes, x.max(1e-12).ln()),
-            locate(DEPTH_NODES, s),
+            locate(DEPTH_NODES, node_of_depth(tau)),
             locate(MU0_NODES, mu0),
             locate(MU_NODES, mu),
             locate(COS_DPHI_NODES, cos_dphi),
         ];
-        let (mut column, mut bottom) = (0.0, 0.0);
-        for corner in 0..32usize {
-            let mut weight = 1.0;
-            let mut index = [0usize; 5];
-            for (axis, &(i, f)) in axes.iter().enumerate() {
-                let upper = (corner >> axis) & 1 == 1;
-                index[axis] = i + upper as usize;
-                weight *= if upper { f } else { 1.0 - f };
+        interpolate(&axes, &SHAPE, &self.column, &self.bottom)
+    }
+
+    /// Tabulates `f(τ′, μ, cos Δφ)` on the (s, μ, cos Δφ) grid.
+    fn reduce(f: impl Fn(f64, f64, f64) -> Factors) -> SourceCorrection {
+        let mut column = Vec::with_capacity(REDUCED.iter().product());
+        let mut bottom = Vec::with_capacity(column.capacity());
+        for &s in DEPTH_NODES {
+            for &mu in MU_NODES {
+                for &cos_dphi in COS_DPHI_NODES {
+                    let v = f(depth_of_node(s), mu, cos_dphi);
+                    column.push(v.column);
+                    bottom.push(v.bottom);
+                }
             }
-            if weight == 0.0 {
-                continue;
-            }
-            let k = flat_index(index);
-            column += weight * self.column[k];
-            bottom += weight * self.bottom[k];
         }
-        Factors { column, bottom }
+        SourceCorrection { column, bottom }
     }
 }
 
@@ -184,46 +227,14 @@ const REDUCED: [usize; 3] = [DEPTH_NODES.len(), MU_NODES.len(), COS_DPHI_NODES.l
 
 impl MultipleScattering {
     pub fn for_source(&self, x: f64, mu0: f64) -> SourceCorrection {
-        let mut column = Vec::with_capacity(REDUCED.iter().product());
-        let mut bottom = Vec::with_capacity(column.capacity());
-        for &s in DEPTH_NODES {
-            let tau = if s >= 1.0 {
-                f64::INFINITY
-            } else {
-                s / (1.0 - s)
-            };
-            for &mu in MU_NODES {
-                for &cos_dphi in COS_DPHI_NODES {
-                    let f = self.factors(x, tau, mu0, mu, cos_dphi);
-                    column.push(f.column);
-                    bottom.push(f.bottom);
-                }
-            }
-        }
-        SourceCorrection { column, bottom }
+        MultipleScattering::reduce(|tau, mu, cos_dphi| self.factors(x, tau, mu0, mu, cos_dphi))
     }
 
     /// The table reduced for one water and diffuse light arriving at refracted cosine μ0′
     /// from every azimuth (a ring of sky): the factors averaged over the relative azimuth,
     /// so the result does not depend on the cos Δφ it is looked up at.
     pub fn for_diffuse(&self, x: f64, mu0: f64) -> SourceCorrection {
-        let mut column = Vec::with_capacity(REDUCED.iter().product());
-        let mut bottom = Vec::with_capacity(column.capacity());
-        for &s in DEPTH_NODES {
-            let tau = if s >= 1.0 {
-                f64::INFINITY
-            } else {
-                s / (1.0 - s)
-            };
-            for &mu in MU_NODES {
-                let f = self.factors_azimuth_mean(x, tau, mu0, mu);
-                for _ in COS_DPHI_NODES {
-                    column.push(f.column);
-                    bottom.push(f.bottom);
-                }
-            }
-        }
-        SourceCorrection { column, bottom }
+        MultipleScattering::reduce(|tau, mu, _| self.factors_azimuth_mean(x, tau, mu0, mu))
     }
 
     /// The factors averaged over the relative azimuth (for diffuse sky light, whose patches
@@ -247,30 +258,12 @@ impl MultipleScattering {
 impl SourceCorrection {
     #[inline]
     pub fn factors(&self, tau: f64, mu: f64, cos_dphi: f64) -> Factors {
-        let s = if tau.is_infinite() {
-            1.0
-        } else {
-            tau / (1.0 + tau)
-        };
         let axes = [
-            locate(DEPTH_NODES, s),
+            locate(DEPTH_NODES, node_of_depth(tau)),
             locate(MU_NODES, mu),
             locate(COS_DPHI_NODES, cos_dphi),
         ];
-        let (mut column, mut bottom) = (0.0, 0.0);
-        for corner in 0..8usize {
-            let mut weight = 1.0;
-            let mut index = [0usize; 3];
-            for (axis, &(i, f)) in axes.iter().enumerate() {
-                let upper = (corner >> axis) & 1 == 1;
-                index[axis] = i + upper as usize;
-                weight *= if upper { f } else { 1.0 - f };
-            }
-            let k = (index[0] * REDUCED[1] + index[1]) * REDUCED[2] + index[2];
-            column += weight * self.column[k];
-            bottom += weight * self.bottom[k];
-        }
-        Factors { column, bottom }
+        interpolate(&axes, &REDUCED, &self.column, &self.bottom)
     }
 }
 
@@ -324,17 +317,13 @@ impl DepthCorrection {
     /// As [`Self::factors`], for a view located beforehand.
     #[inline]
     pub fn factors_in(&self, cell: ViewCell) -> Factors {
-        let ViewCell { i, fi, j, fj } = cell;
-        let n = COS_DPHI_NODES.len();
-        let at = |t: &[f64]| {
-            let lo = t[i * n + j] * (1.0 - fj) + t[i * n + j + 1] * fj;
-            let hi = t[(i + 1) * n + j] * (1.0 - fj) + t[(i + 1) * n + j + 1] * fj;
-            lo * (1.0 - fi) + hi * fi
-        };
-        Factors {
-            column: at(&self.column),
-            bottom: at(&self.bottom),
-        }
+        let axes = [(cell.i, cell.fi), (cell.j, cell.fj)];
+        interpolate(
+            &axes,
+            &[MU_NODES.len(), COS_DPHI_NODES.len()],
+            &self.column,
+            &self.bottom,
+        )
     }
 }
 

@@ -258,25 +258,36 @@ impl RefractedSkyLight {
                     depth_m,
                 ) * scale(c, usize::MAX)
             }
-            SkyLightMethod::Table => self
-                .rings
-                .iter()
-                .enumerate()
-                .map(|(i, r)| {
-                    // The column is linear in b·p·E, so each ring contributes b·T_r(v)·g_r.
-                    let g = qss::column_radiance(
-                        1.0,
-                        c_prime.0[c],
-                        1.0,
-                        1.0,
-                        r.mu_refracted,
-                        mu_view,
-                        depth_m,
-                    );
-                    b.0[c] * at.lookup(&r.phase_weighted[c]) * g * scale(c, i)
-                })
-                .sum(),
+            SkyLightMethod::Table => self.sum_over_rings(water, c, mu_view, depth_m, factor, |r| {
+                at.lookup(&r.phase_weighted[c])
+            }),
         }))
+    }
+
+    /// Σ_r b·T_r·g_r·factor_r for channel `c`: the column is linear in b·p·E, so each ring
+    /// contributes b·T_r(v)·g_r with g_r = column_radiance(1, c′, 1, 1, μ0′_r, μ, z_d);
+    /// `weighted` gives T_r(v) for the view at hand.
+    fn sum_over_rings(
+        &self,
+        water: &WaterOptics,
+        c: usize,
+        mu_view: f64,
+        depth_m: f64,
+        factor: RingFactor,
+        weighted: impl Fn(&Ring) -> f64,
+    ) -> f64 {
+        let b = water.scattering().0[c];
+        let c_prime = water.qss_attenuation().0[c];
+        self.rings
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let g =
+                    qss::column_radiance(1.0, c_prime, 1.0, 1.0, r.mu_refracted, mu_view, depth_m);
+                let scale = factor.map_or(1.0, |f| f(c, i, mu_view, depth_m));
+                b * weighted(r) * g * scale
+            })
+            .sum()
     }
 
     /// Sky irradiance reaching a bottom at `depth_m`, attenuated by c′ along each ring's
@@ -316,29 +327,11 @@ impl RefractedSkyLight {
         depth_m: f64,
         factor: RingFactor,
     ) -> SkyLightAtDepth {
-        let b = water.scattering();
-        let c_prime = water.qss_attenuation();
         let column = std::array::from_fn(|c| {
             (0..TABLE_LEN)
                 .map(|k| {
                     let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
-                    self.rings
-                        .iter()
-                        .enumerate()
-                        .map(|(i, r)| {
-                            let g = qss::column_radiance(
-                                1.0,
-                                c_prime.0[c],
-                                1.0,
-                                1.0,
-                                r.mu_refracted,
-                                mu,
-                                depth_m,
-                            );
-                            let scale = factor.map_or(1.0, |f| f(c, i, mu, depth_m));
-                            b.0[c] * r.phase_weighted[c][k] * g * scale
-                        })
-                        .sum()
+                    self.sum_over_rings(water, c, mu, depth_m, factor, |r| r.phase_weighted[c][k])
                 })
                 .collect()
         });

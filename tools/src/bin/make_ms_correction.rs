@@ -32,7 +32,7 @@ use aquatint::optics::bottom::{
 use aquatint::optics::fresnel;
 use aquatint::optics::multiple_scattering::{
     BOTTOM_CALIBRATION_ALBEDO, CALIBRATED_E_B, CALIBRATED_E_F, CALIBRATED_REFRACTIVE_INDEX,
-    COS_DPHI_NODES, DEPTH_NODES, MU_NODES, MU0_NODES, X_NODES,
+    COS_DPHI_NODES, DEPTH_NODES, MU_NODES, MU0_NODES, X_NODES, depth_of_node,
 };
 use aquatint::optics::phase::PhaseFunction;
 use aquatint::optics::qss::column_radiance;
@@ -73,11 +73,7 @@ fn regularise_bottom(rows: &mut [Row]) {
             r.k_bottom = (1.0, 0.0);
             continue;
         }
-        let tau = if s >= 1.0 {
-            f64::INFINITY
-        } else {
-            s / (1.0 - s)
-        };
+        let tau = depth_of_node(s);
         let f_ir = surface_bottom_interreflection(BOTTOM_CALIBRATION_ALBEDO, internal, tau);
         if r.k_bottom.1 > 0.0 {
             r.k_bottom = (r.k_bottom.0 / f_ir, r.k_bottom.1 / f_ir);
@@ -146,11 +142,7 @@ fn main() {
         let absorption = 1.0 - x;
         let scattering = x / backscatter;
         for &s in DEPTH_NODES {
-            let depth = if s >= 1.0 {
-                f64::INFINITY
-            } else {
-                s / (1.0 - s)
-            };
+            let depth = depth_of_node(s);
             for &mu0 in MU0_NODES {
                 let mut views = Vec::new();
                 for &mu in MU_NODES {
