@@ -191,9 +191,8 @@ pub fn evaluate_monte_carlo_channels(
     let n = frame.water.refractive_index();
     let view = inputs.view_direction();
     let cos_air = -view.z;
-    let cos_water = fresnel::refracted_cosine(cos_air, n).unwrap_or(1.0);
-    let eta = 1.0 / n;
-    let view_up = -(view * eta + DVec3::Z * (eta * cos_air - cos_water));
+    // Air to water never reflects totally: the refracted view ray always exists.
+    let view_up = -fresnel::refract(view, DVec3::Z, n).unwrap_or(DVec3::NEG_Z);
     let view_direction = ViewDirection {
         mu: view_up.z,
         azimuth_rad: view_up.y.atan2(view_up.x),

@@ -116,7 +116,7 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         },
         water: WaterPlane {
             level_m: scene.water.level_m,
-            depth_m: scene.bottom.depth_m as f32,
+            depth_m: scene.bottom.depth_as_rendered_m() as f32,
         },
         warnings,
         mesh_stats: models.iter().map(|m| m.stats).collect(),
@@ -139,16 +139,19 @@ pub fn render(
     let mut image = HdrImage::new(settings.width, settings.height);
     let offsets = raster::sample_offsets(settings.samples_per_pixel);
     let weight = 1.0 / offsets.len() as f32;
+    // One set of raster buffers for every pass: no allocation per pass.
+    let mut target = raster::RasterTarget::new(settings.width, settings.height);
     for offset in offsets {
-        let gbuffer = raster::render_gbuffer(
+        raster::render_gbuffer_into(
             &prepared.geometry,
             &prepared.camera,
             offset,
             Some(&prepared.water),
+            &mut target,
             progress,
         );
         shade::shade_into(
-            &gbuffer,
+            &target.gbuffer,
             &prepared.camera,
             offset,
             &prepared.lighting,

@@ -11,7 +11,7 @@ use aquatint::radiance::{RadianceInputs, evaluate};
 use aquatint::radiometry::Rgb;
 use aquatint::scene::PhaseSpec;
 use aquatint::sky::cie::CieDistribution;
-use aquatint::sky::sun::{SUN_ANGULAR_RADIUS_RAD, Sun, direction_from_angles, sun_solid_angle_sr};
+use aquatint::sky::sun::{SUN_ANGULAR_RADIUS_RAD, direction_from_angles, sun_solid_angle_sr};
 use glam::DVec3;
 use std::f64::consts::PI;
 
@@ -167,32 +167,29 @@ fn reflected_and_water_leaving_light_never_exceed_the_incident_light() {
 
 #[test]
 fn the_reflected_sun_carries_gamma_times_its_irradiance_at_any_sampling() {
-    // Hard case #28: over the highlight of a flat surface, ∫ Γ L_sun dω = Γ E⊥, however
-    // finely the reflected directions are sampled.
-    let sun = Sun::new(50f64.to_radians(), 200f64.to_radians(), 100_000.0, 6504.0);
+    // Hard case #28: over the highlight of a flat surface, the water model's reflected sun
+    // integrates to Γ E⊥, however finely the view directions are sampled.
+    let mut i = inputs(0.1, 0.1, 0.87, 0.45, 8.0, 0.1);
+    i.sun_zenith_deg = 50.0;
+    i.sun_azimuth_deg = 200.0;
+    let frame = i.frame(WaterModel::QssMultipleScattering);
     let gamma = fresnel::reflectance(50f64.to_radians().cos(), 1.333);
-    let mirror_of_sun = {
-        let s = sun.direction();
-        DVec3::new(s.x, s.y, -s.z)
-    };
     for samples in [41, 101, 401] {
-        // A square grid of view directions around the mirror of the sun, 3 disk radii wide.
+        // A square grid of view directions (camera to water, down) around the mirror of the
+        // sun, three disk radii wide.
         let half = 3.0 * SUN_ANGULAR_RADIUS_RAD;
         let step = 2.0 * half / samples as f64;
         let (zenith, azimuth) = (130f64.to_radians(), 200f64.to_radians());
         let mut energy = 0.0;
-        for i in 0..samples {
-            for j in 0..samples {
-                let dz = -half + (i as f64 + 0.5) * step;
-                let da = (-half + (j as f64 + 0.5) * step) / zenith.sin();
+        for a in 0..samples {
+            for b in 0..samples {
+                let dz = -half + (a as f64 + 0.5) * step;
+                let da = (-half + (b as f64 + 0.5) * step) / zenith.sin();
                 let view = direction_from_angles(zenith + dz, azimuth + da);
-                // The camera looks along `view` (down); the mirror ray goes up.
-                let mirror = DVec3::new(view.x, view.y, -view.z);
-                let l = sun.disk_radiance(mirror).0.luminance() * gamma;
-                energy += l * step * step;
+                let terms = aquatint::shade::water::water_terms(&frame, view, DVec3::Z, 8.0);
+                energy += terms.reflected_sun.0.luminance() * step * step;
             }
         }
-        let _ = mirror_of_sun;
         let expected = gamma * 100_000.0;
         assert!(
             (energy / expected - 1.0).abs() < 0.02 + 4.0 / samples as f64,

@@ -180,27 +180,76 @@ fn progress_is_reported_for_every_band_of_every_pass() {
 #[test]
 fn a_spectral_render_agrees_with_the_rgb_render_of_rgb_defined_water() {
     // The default scene's water, sky and materials are given in RGB; spread over 12 bands
-    // and converted back through the CIE 1931 functions, the image must stay the same up to
-    // the band discretisation (physics.md: D65 through 10 bands is within 1.5 %).
+    // and converted back through the CIE 1931 functions, the water must keep its colour up
+    // to the band discretisation (D65 through 10 bands is within 1.5 %): compared over the
+    // water pixels, per channel.
     let rgb_scene = aquatint::scene::load_scene(&default_scene_path()).unwrap();
     let mut spectral_scene = rgb_scene.clone();
     spectral_scene.output.spectral_bands = 12;
-    let render_mean = |scene: &Scene| {
-        let prepared = prepare(scene, &SMALL).unwrap();
-        let image = render(&prepared, &SMALL, &|| {});
-        let n = image.pixels.len() as f64;
-        image.pixels.iter().fold([0.0f64; 3], |acc, p| {
-            std::array::from_fn(|c| acc[c] + p[c] as f64 / n)
-        })
-    };
-    let rgb = render_mean(&rgb_scene);
-    let spectral = render_mean(&spectral_scene);
+    let (rgb, water) = render_with_water_mask(&rgb_scene);
+    let (spectral, _) = render_with_water_mask(&spectral_scene);
+    let (rgb_mean, spectral_mean) = (mean_over(&rgb, &water), mean_over(&spectral, &water));
     for c in 0..3 {
         assert!(
-            (spectral[c] / rgb[c] - 1.0).abs() < 0.03,
-            "channel {c}: spectral {} rgb {}",
-            spectral[c],
-            rgb[c]
+            (spectral_mean[c] / rgb_mean[c] - 1.0).abs() < 0.03,
+            "water, channel {c}: spectral {} rgb {}",
+            spectral_mean[c],
+            rgb_mean[c]
         );
     }
+    // And pixel by pixel: no water pixel's channel strays by more than 5 % of the pixel's
+    // brightest channel (relative to its own value, a dim red channel of deep water would
+    // magnify the band discretisation).
+    let worst = rgb
+        .pixels
+        .iter()
+        .zip(&spectral.pixels)
+        .zip(&water)
+        .filter(|(_, w)| **w)
+        .flat_map(|((a, b), _)| {
+            let scale = a[0].max(a[1]).max(a[2]);
+            (0..3).map(move |c| (b[c] - a[c]).abs() / scale)
+        })
+        .fold(0.0f32, f32::max);
+    assert!(
+        worst < 0.05,
+        "worst water pixel channel differs by {worst} of the pixel's brightest"
+    );
+}
+
+#[test]
+fn the_frames_depth_tables_are_found_for_depths_that_are_not_f32_numbers() {
+    // 0.3 m is not exactly an f32: the G-buffer's depth and the frame's table depth must
+    // still be the same number, or every water sample silently takes the slow path.
+    let scene = default_scene_with(&[("depth_m", "depth_m = 0.3")]);
+    let prepared = prepare(&scene, &SMALL).unwrap();
+    let gbuffer = render_gbuffer(
+        &prepared.geometry,
+        &prepared.camera,
+        sample_offsets(1)[0],
+        Some(&prepared.water),
+        &|| {},
+    );
+    let water_depth = gbuffer
+        .samples
+        .iter()
+        .find(|s| s.kind == SurfaceKind::Water)
+        .unwrap()
+        .water_depth_m as f64;
+    let aquatint::shade::Lighting::Rgb(frame) = &prepared.lighting else {
+        panic!("an RGB scene has RGB lighting")
+    };
+    assert_eq!(
+        frame.constant_depth.as_ref().map(|d| d.depth_m),
+        Some(water_depth)
+    );
+    assert_eq!(
+        frame.sky_at_depth.as_ref().map(|d| d.depth_m),
+        Some(water_depth)
+    );
+    let ms = frame
+        .multiple_scattering
+        .as_ref()
+        .and_then(|m| m.at_constant_depth.as_ref());
+    assert_eq!(ms.map(|d| d.depth_m), Some(water_depth));
 }

@@ -21,10 +21,16 @@ pub enum CameraError {
     FieldOfView(f64),
     #[error("image size {0}×{1} must be at least 1×1 and at most 16384×16384")]
     ImageSize(u32, u32),
+    #[error(
+        "image size {0}×{1} exceeds {MAX_IMAGE_PIXELS} pixels (the renderer keeps about 100 bytes per pixel)"
+    )]
+    TooManyPixels(u32, u32),
 }
 
 /// Largest image side the rasterizer's fixed-point range is sized for.
 pub const MAX_IMAGE_SIDE: u32 = 16_384;
+/// Largest image area: 8192² pixels, about 7 GB of raster buffers.
+pub const MAX_IMAGE_PIXELS: u64 = 8192 * 8192;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PinholeCamera {
@@ -50,6 +56,9 @@ impl PinholeCamera {
     ) -> Result<PinholeCamera, CameraError> {
         if width == 0 || height == 0 || width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
             return Err(CameraError::ImageSize(width, height));
+        }
+        if width as u64 * height as u64 > MAX_IMAGE_PIXELS {
+            return Err(CameraError::TooManyPixels(width, height));
         }
         if !(fov_y_deg > 0.0 && fov_y_deg <= 179.0) {
             return Err(CameraError::FieldOfView(fov_y_deg));
@@ -211,5 +220,9 @@ mod tests {
         );
         assert!(PinholeCamera::look_at(p, DVec3::X, DVec3::Z, 0.0, 10, 10).is_err());
         assert!(PinholeCamera::look_at(p, DVec3::X, DVec3::Z, 50.0, 0, 10).is_err());
+        assert_eq!(
+            PinholeCamera::look_at(p, DVec3::X, DVec3::Z, 50.0, 16384, 16384),
+            Err(CameraError::TooManyPixels(16384, 16384))
+        );
     }
 }

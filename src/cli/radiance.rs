@@ -69,7 +69,8 @@ pub struct RadianceArgs {
     /// equations) or mc (the Monte Carlo reference).
     #[arg(long, default_value = "qss-ms")]
     model: String,
-    /// Photons for --model mc (over the sun and all sky patches).
+    /// Photons for --model mc, per channel: split over the sun and the sky's beams in
+    /// proportion to their irradiance, at least 4000 per beam.
     #[arg(long, default_value_t = 1_000_000)]
     photons: u64,
     /// Random seed for --model mc; the same seed gives the same numbers on any thread count.
@@ -209,27 +210,16 @@ fn inputs(args: &RadianceArgs) -> anyhow::Result<RadianceInputs> {
             args.sun_illuminance
         );
     }
-    let sky = match args.sky.as_str() {
-        "black" => None,
-        "cie-clear" => Some(CieDistribution::Clear),
-        "cie-overcast" => Some(CieDistribution::Overcast),
-        other => Some(
-            other
-                .strip_prefix("cie-")
-                .and_then(|n| n.parse::<u8>().ok())
-                .and_then(CieDistribution::general)
-                .with_context(|| {
-                    format!(
-                        "--sky {other}: expected black, cie-clear, cie-overcast or cie-1 … cie-15"
-                    )
-                })?,
-        ),
-    };
-    let sky_illuminance = args.sky_illuminance.unwrap_or(match sky {
-        None => 0.0,
-        Some(CieDistribution::Clear) => 15_000.0,
-        Some(_) => 20_000.0,
-    });
+    let sky = CieDistribution::from_name(&args.sky).with_context(|| {
+        format!(
+            "--sky {}: expected {}",
+            args.sky,
+            aquatint::sky::cie::SKY_NAMES
+        )
+    })?;
+    let sky_illuminance = args
+        .sky_illuminance
+        .unwrap_or(CieDistribution::default_horizontal_illuminance_lux(sky));
     if !(sky_illuminance >= 0.0 && sky_illuminance.is_finite()) {
         bail!("--sky-illuminance {sky_illuminance}: must be finite and ≥ 0");
     }

@@ -6,9 +6,17 @@
 //! such as the sky near the sun instead of clipping them.
 
 use super::{DisplayImage, HdrImage};
-use crate::scene::ToneMap;
 use crate::srgb;
 use rayon::prelude::*;
+
+/// How linear radiance becomes display values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ToneMap {
+    /// Exposure, then clip at 1 (what a camera sensor does).
+    Clip,
+    /// Exposure, then the ACES filmic curve (Narkowicz 2015 fit): highlights roll off.
+    Filmic,
+}
 
 /// The multiplier that maps radiance (cd m⁻² luminance scale) to exposed, display-linear values.
 pub fn exposure_scale(exposure_ev100: f64) -> f32 {

@@ -53,10 +53,12 @@ impl Texture {
         if !x.is_finite() || !y.is_finite() {
             return Vec3::from(self.texels[0]);
         }
-        let x0 = x.floor();
-        let y0 = y.floor();
-        let fx = x - x0;
-        let fy = y - y0;
+        // Far outside the image every wrap mode has long repeated (or clamped); keep the
+        // integer texel coordinates well inside i64.
+        let x0 = x.floor().clamp(-1e12, 1e12);
+        let y0 = y.floor().clamp(-1e12, 1e12);
+        let fx = (x - x0).clamp(0.0, 1.0);
+        let fy = (y - y0).clamp(0.0, 1.0);
         let (x0, y0) = (x0 as i64, y0 as i64);
         let at = |dx: i64, dy: i64| {
             let i = self.wrap_u.index(x0 + dx, self.width);

@@ -40,16 +40,6 @@ impl Mesh {
             }
         }
     }
-
-    /// Axis-aligned bounds of the positions, or `None` for an empty mesh.
-    pub fn bounds(&self) -> Option<(DVec3, DVec3)> {
-        let first = *self.positions.first()?;
-        Some(
-            self.positions
-                .iter()
-                .fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))),
-        )
-    }
 }
 
 /// What a loader counted in a file, for reports and tests.

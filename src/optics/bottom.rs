@@ -52,33 +52,47 @@ pub fn flat_bottom_path(depth_m: f64, mu_view: f64) -> f64 {
     depth_m / mu_view.max(super::qss::MIN_PATH_COSINE)
 }
 
-/// Diffuse (cosine-weighted) transmittance of a layer of QSS optical depth τ′ = c′z_d:
-/// t_d = ∫₀¹ 2μ e^{−τ′/μ} dμ = 2E₃(τ′), by 24-point Gauss–Legendre (the integrand is smooth
-/// in μ; its only steep part, near μ = 0, carries no weight).
-pub fn diffuse_transmittance(optical_depth: f64) -> f64 {
+/// The fraction of a Lambertian bottom's upwelling light that the surface sends back to it
+/// through a layer of QSS optical depth τ′ = c′z_d: ρ(τ′) = ∫₀¹ 2μ R_wa(μ) e^{−2τ′/μ} dμ.
+/// Light leaving the bottom at cosine μ is reflected at the surface with the water → air
+/// Fresnel reflectance R_wa(μ) (1 beyond the critical angle) and comes back at the same μ,
+/// so each path is attenuated over 2τ′/μ. ρ(0) = r_i, the diffuse internal reflectance
+/// (0.4746 for n = 1.333). Gauss–Legendre on each side of the critical cosine, where R_wa
+/// has its kink (agrees with adaptive quadrature to 1e-9, tested).
+pub fn surface_return_fraction(refractive_index: f64, optical_depth: f64) -> f64 {
     if optical_depth.is_infinite() {
         return 0.0;
     }
     use std::sync::OnceLock;
     static RULE: OnceLock<crate::numeric::quadrature::GaussLegendre> = OnceLock::new();
-    RULE.get_or_init(|| crate::numeric::quadrature::GaussLegendre::new(24))
-        .integrate(0.0, 1.0, |mu| {
-            2.0 * mu * (-optical_depth / mu.max(1e-300)).exp()
-        })
+    let rule = RULE.get_or_init(|| crate::numeric::quadrature::GaussLegendre::new(32));
+    let critical = (1.0 - 1.0 / (refractive_index * refractive_index))
+        .max(0.0)
+        .sqrt();
+    let path = |mu: f64| 2.0 * mu * (-2.0 * optical_depth / mu.max(1e-300)).exp();
+    // Past the critical cosine R_wa(μ) falls from 1 like a square root of μ − μ_c: with
+    // μ = μ_c + (1 − μ_c) t² the integrand is smooth in t.
+    let above = |t: f64| {
+        let mu = critical + (1.0 - critical) * t * t;
+        path(mu)
+            * super::fresnel::reflectance(mu, 1.0 / refractive_index)
+            * 2.0
+            * (1.0 - critical)
+            * t
+    };
+    rule.integrate(0.0, critical, path) + rule.integrate(0.0, 1.0, above)
 }
 
 /// The light that bounces between the bottom and the underside of the surface: a bottom of
-/// albedo R_b under a layer of optical depth τ′ sees, besides the light from above, what it
-/// sent up and the surface reflected back (diffuse internal reflectance r_i, 0.47 for water),
-/// and so on: E_b → E_b / (1 − R_b r_i t_d(τ′)²). QSS leaves this out; the Monte Carlo
-/// reference has it (part of the multiple-scattering correction).
+/// albedo R_b sees, besides the light from above, what it sent up and the surface returned
+/// (fraction ρ, [`surface_return_fraction`]), and so on: E_b → E_b/(1 − R_b ρ). QSS leaves
+/// this out; the Monte Carlo reference has it (part of the multiple-scattering correction).
 pub fn surface_bottom_interreflection(
     albedo: f64,
-    internal_reflectance: f64,
+    refractive_index: f64,
     optical_depth: f64,
 ) -> f64 {
-    let t = diffuse_transmittance(optical_depth);
-    1.0 / (1.0 - albedo * internal_reflectance * t * t)
+    1.0 / (1.0 - albedo * surface_return_fraction(refractive_index, optical_depth))
 }
 
 #[cfg(test)]
@@ -87,18 +101,36 @@ mod tests {
     use std::f64::consts::PI;
 
     #[test]
-    fn diffuse_transmittance_limits() {
-        assert!((diffuse_transmittance(0.0) - 1.0).abs() < 1e-14);
-        assert_eq!(diffuse_transmittance(f64::INFINITY), 0.0);
-        // 2E₃(1) = 0.219383934… (Abramowitz & Stegun table 5.4: E₃(1) = 0.1096919670).
-        assert!((diffuse_transmittance(1.0) - 2.0 * 0.109_691_967).abs() < 1e-6);
+    fn the_surface_returns_the_diffuse_internal_reflectance_at_zero_depth() {
+        // ρ(0) = r_i = 0.4746 for n = 1.333 (physics.md §1.3), and the bounces sum to a
+        // geometric series.
+        assert!((surface_return_fraction(1.333, 0.0) - 0.4746).abs() < 5e-5);
+        let r_i = crate::optics::fresnel::diffuse_reflectance(1.0 / 1.333);
+        assert!((surface_return_fraction(1.333, 0.0) - r_i).abs() < 1e-9);
+        let f = surface_bottom_interreflection(0.3, 1.333, 0.0);
+        assert!((f - 1.0 / (1.0 - 0.3 * surface_return_fraction(1.333, 0.0))).abs() < 1e-14);
+        assert_eq!(surface_bottom_interreflection(0.0, 1.333, 0.0), 1.0);
+        assert_eq!(surface_return_fraction(1.333, f64::INFINITY), 0.0);
     }
 
     #[test]
-    fn interreflection_is_the_geometric_series_at_zero_depth() {
-        let f = surface_bottom_interreflection(0.3, 0.4746, 0.0);
-        assert!((f - 1.0 / (1.0 - 0.3 * 0.4746)).abs() < 1e-14);
-        assert_eq!(surface_bottom_interreflection(0.0, 0.4746, 0.0), 1.0);
+    fn the_return_fraction_matches_adaptive_quadrature_and_falls_with_depth() {
+        let mut previous = f64::INFINITY;
+        for tau in [0.0, 0.05, 0.2, 1.0, 3.0] {
+            let rho = surface_return_fraction(1.333, tau);
+            let reference =
+                crate::numeric::quadrature::integrate_adaptive(0.0, 1.0, 1e-13, &|mu: f64| {
+                    2.0 * mu
+                        * crate::optics::fresnel::reflectance(mu, 1.0 / 1.333)
+                        * (-2.0 * tau / mu.max(1e-300)).exp()
+                });
+            assert!(
+                (rho - reference).abs() < 1e-9,
+                "τ′ = {tau}: {rho} vs {reference}"
+            );
+            assert!(rho < previous);
+            previous = rho;
+        }
     }
 
     #[test]

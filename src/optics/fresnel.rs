@@ -50,6 +50,16 @@ pub fn diffuse_reflectance(eta: f64) -> f64 {
     })
 }
 
+/// The refracted direction of propagation for a ray travelling along `incident` (unit) into
+/// a surface of unit normal `normal` (on the incident side), relative index η = n_t/n_i;
+/// `None` under total internal reflection.
+pub fn refract(incident: glam::DVec3, normal: glam::DVec3, eta: f64) -> Option<glam::DVec3> {
+    let cos_incident = (-incident.dot(normal)).clamp(0.0, 1.0);
+    let cos_transmitted = refracted_cosine(cos_incident, eta)?;
+    let ratio = 1.0 / eta;
+    Some(incident * ratio + normal * (ratio * cos_incident - cos_transmitted))
+}
+
 /// Normal-incidence reflectance ((η − 1)/(η + 1))².
 pub fn normal_reflectance(eta: f64) -> f64 {
     let r = (eta - 1.0) / (eta + 1.0);
@@ -105,6 +115,25 @@ mod tests {
     fn diffuse_reflectances_of_physics_md() {
         assert!((diffuse_reflectance(N) - 0.0664).abs() < 5e-5);
         assert!((diffuse_reflectance(1.0 / N) - 0.4746).abs() < 5e-5);
+    }
+
+    #[test]
+    fn refraction_obeys_snell_and_stays_in_the_plane_of_incidence() {
+        let incident = glam::DVec3::new(0.6, 0.0, -0.8);
+        let t = refract(incident, glam::DVec3::Z, N).unwrap();
+        assert!((t.length() - 1.0).abs() < 1e-12);
+        assert!((0.6 - N * t.x).abs() < 1e-12, "sinθi = n sinθj");
+        assert_eq!(t.y, 0.0);
+        assert!(t.z < 0.0);
+        // From below, past the critical angle: total internal reflection.
+        assert!(
+            refract(
+                glam::DVec3::new(0.9, 0.0, 0.43589).normalize(),
+                -glam::DVec3::Z,
+                1.0 / N
+            )
+            .is_none()
+        );
     }
 
     #[test]

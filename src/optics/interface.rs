@@ -7,7 +7,7 @@
 //! - radiance going up: L(0⁺) = (T/n²) L(0⁻), the n² radiance law (physics.md §1.3).
 
 use super::fresnel;
-use crate::radiometry::{Irradiance, Radiance};
+use crate::radiometry::Radiance;
 
 /// L_w(0⁺) for radiance `below` leaving along an air-side direction of cosine `cos_air`.
 /// By reciprocity the water → air transmittance at θj equals the air → water one at θi, and
@@ -15,12 +15,6 @@ use crate::radiometry::{Irradiance, Radiance};
 #[inline]
 pub fn radiance_leaving_water(below: Radiance, cos_air: f64, n: f64) -> Radiance {
     below * (fresnel::transmittance(cos_air, n) / (n * n))
-}
-
-/// E(0⁻) for horizontal irradiance `above` arriving at air-side cosine `cos_air`.
-#[inline]
-pub fn irradiance_entering_water(above: Irradiance, cos_air: f64, n: f64) -> Irradiance {
-    above * fresnel::transmittance(cos_air, n)
 }
 
 #[cfg(test)]

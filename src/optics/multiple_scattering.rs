@@ -11,11 +11,12 @@
 //!
 //! with s = τ′/(1 + τ′), τ′ = (a + b_b) z_d the QSS optical depth, μ0′ and μ the in-water
 //! source and view cosines and Δφ their relative azimuth. The ratios are interpolated
-//! multilinearly in (log X, s, μ0′, μ, cos Δφ), clamped to the table's range. They are
+//! multilinearly in (log X, s, θ0′, θ, cos Δφ) — the two cosines by their angles — clamped to
+//! the table's range. They are
 //! calibrated for one phase function (the default particle lobe BZ(0.87, 0.45)) and n = 1.333;
 //! for any other water the correction is not applied (and `--explain` says so).
-//! f_ir = 1/(1 − R_b r_i t_d(τ′)²) is the light bouncing between the bottom and the underside
-//! of the surface (`bottom::surface_bottom_interreflection`), applied analytically with the
+//! f_ir = 1/(1 − R_b ρ(τ′)) is the light bouncing between the bottom and the underside of the
+//! surface (ρ the fraction the surface returns) (`bottom::surface_bottom_interreflection`), applied analytically with the
 //! scene's albedo; k_bottom, calibrated at albedo 0.1 with f_ir divided out, holds the rest.
 //! Multiple scattering between a bright bottom and turbid water beyond that is not in it.
 
@@ -71,9 +72,10 @@ fn flat_index(i: [usize; 5]) -> usize {
     (((i[0] * SHAPE[1] + i[1]) * SHAPE[2] + i[2]) * SHAPE[3] + i[3]) * SHAPE[4] + i[4]
 }
 
-/// Index of the node interval containing `v` and the weight of its upper node (clamped).
+/// Index of the node interval containing `v` and the weight of its upper node (clamped; a
+/// NaN takes the first node).
 fn locate(nodes: &[f64], v: f64) -> (usize, f64) {
-    if v <= nodes[0] {
+    if v.is_nan() || v <= nodes[0] {
         return (0, 0.0);
     }
     let last = nodes.len() - 1;
@@ -82,6 +84,23 @@ fn locate(nodes: &[f64], v: f64) -> (usize, f64) {
     }
     let i = nodes.partition_point(|&n| n <= v) - 1;
     (i, (v - nodes[i]) / (nodes[i + 1] - nodes[i]))
+}
+
+/// Locates a cosine among cosine nodes by its angle: the azimuthal part of the ratios scales
+/// with sin θ, which varies fastest exactly where the cosine does not (near the vertical), so
+/// interpolation is linear in θ = acos μ rather than in μ. Both node sets are in the same
+/// order (ascending μ, descending θ), so the returned index is the cosine node's.
+fn locate_cosine(nodes: &[f64], mu: f64) -> (usize, f64) {
+    if mu.is_nan() || mu <= nodes[0] {
+        return (0, 0.0);
+    }
+    let last = nodes.len() - 1;
+    if mu >= nodes[last] {
+        return (last - 1, 1.0);
+    }
+    let i = nodes.partition_point(|&n| n <= mu) - 1;
+    let (lo, hi, at) = (nodes[i].acos(), nodes[i + 1].acos(), mu.acos());
+    (i, (lo - at) / (lo - hi))
 }
 
 /// The optical depth τ′ of a depth node s = τ′/(1 + τ′) (s = 1 is infinitely deep).
@@ -186,12 +205,13 @@ impl MultipleScattering {
     /// The factors for QSS albedo `x`, optical depth `tau` (may be ∞), source and view
     /// cosines and the cosine of their relative azimuth.
     pub fn factors(&self, x: f64, tau: f64, mu0: f64, mu: f64, cos_dphi: f64) -> Factors {
-        let log_nodes: [f64; X_NODES.len()] = std::array::from_fn(|i| X_NODES[i].ln());
+        static LOG_X_NODES: OnceLock<[f64; X_NODES.len()]> = OnceLock::new();
+        let log_nodes = LOG_X_NODES.get_or_init(|| std::array::from_fn(|i| X_NODES[i].ln()));
         let axes = [
-            locate(&log_nodes, x.max(1e-12).ln()),
+            locate(log_nodes, x.max(1e-12).ln()),
             locate(DEPTH_NODES, node_of_depth(tau)),
-            locate(MU0_NODES, mu0),
-            locate(MU_NODES, mu),
+            locate_cosine(MU0_NODES, mu0),
+            locate_cosine(MU_NODES, mu),
             locate(COS_DPHI_NODES, cos_dphi),
         ];
         interpolate(&axes, &SHAPE, &self.column, &self.bottom)
@@ -260,7 +280,7 @@ impl SourceCorrection {
     pub fn factors(&self, tau: f64, mu: f64, cos_dphi: f64) -> Factors {
         let axes = [
             locate(DEPTH_NODES, node_of_depth(tau)),
-            locate(MU_NODES, mu),
+            locate_cosine(MU_NODES, mu),
             locate(COS_DPHI_NODES, cos_dphi),
         ];
         interpolate(&axes, &REDUCED, &self.column, &self.bottom)
@@ -302,7 +322,7 @@ pub struct ViewCell {
 impl ViewCell {
     #[inline]
     pub fn new(mu: f64, cos_dphi: f64) -> ViewCell {
-        let (i, fi) = locate(MU_NODES, mu);
+        let (i, fi) = locate_cosine(MU_NODES, mu);
         let (j, fj) = locate(COS_DPHI_NODES, cos_dphi);
         ViewCell { i, fi, j, fj }
     }
@@ -341,14 +361,20 @@ mod tests {
     use super::*;
 
     fn synthetic() -> MultipleScattering {
-        // A table whose ratios are a known multilinear function of the node coordinates.
+        // A table whose ratios are a known multilinear function of the interpolation
+        // coordinates (log X, s, θ0′, θ, cos Δφ).
         let mut text = String::new();
         for &x in X_NODES {
             for &s in DEPTH_NODES {
                 for &mu0 in MU0_NODES {
                     for &mu in MU_NODES {
                         for &c in COS_DPHI_NODES {
-                            let k = 1.0 + 0.1 * x.ln() + 0.2 * s + 0.3 * mu0 + 0.4 * mu + 0.05 * c;
+                            let k = 1.0
+                                + 0.1 * x.ln()
+                                + 0.2 * s
+                                + 0.3 * mu0.acos()
+                                + 0.4 * mu.acos()
+                                + 0.05 * c;
                             text.push_str(&format!("{x},{s},{mu0},{mu},{c},{k},0,{},0\n", 2.0 * k));
                         }
                     }
@@ -363,7 +389,9 @@ mod tests {
         let t = synthetic();
         let f = t.factors(0.05, 1.5, 0.8, 0.9, -0.3);
         let s = 1.5 / 2.5;
-        let expected = 1.0 + 0.1 * 0.05f64.ln() + 0.2 * s + 0.3 * 0.8 + 0.4 * 0.9 - 0.05 * 0.3;
+        let expected =
+            1.0 + 0.1 * 0.05f64.ln() + 0.2 * s + 0.3 * 0.8f64.acos() + 0.4 * 0.9f64.acos()
+                - 0.05 * 0.3;
         assert!((f.column - expected).abs() < 1e-12, "{f:?} vs {expected}");
         assert!((f.bottom - 2.0 * expected).abs() < 1e-12);
         let below = t.factors(1e-9, 0.0, 0.66, 0.66, -1.0);

@@ -57,6 +57,11 @@ pub fn column_radiance(
         return source / (qss_attenuation * (mu0 + mu));
     }
     let x = qss_attenuation * depth_m * (1.0 / mu0 + 1.0 / mu);
+    if x > 745.0 {
+        // Optically infinite: the deep limit, exactly, and no ∞·0 for absurdly large finite
+        // depths (z_d/(μ0′μ) can overflow where φ1 underflows).
+        return source / (qss_attenuation * (mu0 + mu));
+    }
     source * (depth_m / (mu0 * mu)) * phi1(x)
 }
 
@@ -101,6 +106,8 @@ mod tests {
         assert_eq!(deep, b * p * e / (cp * (mu0 + mu)));
         let far = column_radiance(b, cp, p, e, mu0, mu, 1e4);
         assert!(((far - deep) / deep).abs() < 1e-12);
+        // An absurd finite depth is the deep limit too, not ∞·0 = NaN.
+        assert_eq!(column_radiance(b, cp, p, e, mu0, mu, 1e305), deep);
         // At x = 40 the finite result equals the deep limit to 1e-12 relative… only once
         // e^{-40} ≈ 4e-18 is below it, which it is.
         let z40 = 40.0 / (cp * (1.0 / mu0 + 1.0 / mu));

@@ -37,6 +37,11 @@ const TABLE_LEN: usize = VIEW_COSINE_NODES * AZIMUTH_NODES;
 /// (the multiple-scattering correction; `None` is 1).
 pub type RingFactor<'a> = Option<&'a (dyn Fn(usize, usize, f64, f64) -> f64 + Sync)>;
 
+/// A multiplier of each sky patch's column term for a view at one depth:
+/// (channel, ring, μ_view, cos Δφ between the patch's and the view light's propagation) →
+/// factor.
+pub type PatchFactor<'a> = &'a (dyn Fn(usize, usize, f64, f64) -> f64 + Sync);
+
 /// How sky light inside the water is computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum SkyLightMethod {
@@ -56,6 +61,9 @@ struct Ring {
     irradiance_below: Rgb,
     /// T_r(v) = Σ_φ p(γ) dE per channel on the view table.
     phase_weighted: [Vec<f64>; 3],
+    /// The ring's patches: refracted propagation direction and irradiance below, for sums
+    /// that weight each patch by its own azimuth (the multiple-scattering correction).
+    patches: Vec<(DVec3, Rgb)>,
 }
 
 /// The refracted sky light of one frame.
@@ -101,16 +109,7 @@ impl RefractedSkyLight {
         let sun_azimuth = DVec3::new(sun_direction.x, sun_direction.y, 0.0)
             .try_normalize()
             .unwrap_or(DVec3::Y);
-        let across = DVec3::new(-sun_azimuth.y, sun_azimuth.x, 0.0);
-        let view_directions: Vec<DVec3> = (0..TABLE_LEN)
-            .map(|k| {
-                let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
-                let cos_dphi = 1.0 - 2.0 * (k % AZIMUTH_NODES) as f64 / (AZIMUTH_NODES - 1) as f64;
-                let sin_dphi = (1.0 - cos_dphi * cos_dphi).max(0.0).sqrt();
-                let sin_v = (1.0 - mu * mu).max(0.0).sqrt();
-                (sun_azimuth * cos_dphi + across * sin_dphi) * sin_v + DVec3::Z * mu
-            })
-            .collect();
+        let view_directions = view_directions(sun_azimuth);
 
         let d_phi = 2.0 * PI / AZIMUTHS as f64;
         let rings: Vec<Ring> = GaussLegendre::new(RINGS)
@@ -156,6 +155,7 @@ impl RefractedSkyLight {
                     mu_refracted,
                     irradiance_below,
                     phase_weighted,
+                    patches,
                 }
             })
             .collect();
@@ -258,9 +258,11 @@ impl RefractedSkyLight {
                     depth_m,
                 ) * scale(c, usize::MAX)
             }
-            SkyLightMethod::Table => self.sum_over_rings(water, c, mu_view, depth_m, factor, |r| {
-                at.lookup(&r.phase_weighted[c])
-            }),
+            SkyLightMethod::Table => {
+                self.sum_over_rings(water, c, mu_view, depth_m, factor, |_, r| {
+                    at.lookup(&r.phase_weighted[c])
+                })
+            }
         }))
     }
 
@@ -274,7 +276,7 @@ impl RefractedSkyLight {
         mu_view: f64,
         depth_m: f64,
         factor: RingFactor,
-        weighted: impl Fn(&Ring) -> f64,
+        weighted: impl Fn(usize, &Ring) -> f64,
     ) -> f64 {
         let b = water.scattering().0[c];
         let c_prime = water.qss_attenuation().0[c];
@@ -285,7 +287,7 @@ impl RefractedSkyLight {
                 let g =
                     qss::column_radiance(1.0, c_prime, 1.0, 1.0, r.mu_refracted, mu_view, depth_m);
                 let scale = factor.map_or(1.0, |f| f(c, i, mu_view, depth_m));
-                b * weighted(r) * g * scale
+                b * weighted(i, r) * g * scale
             })
             .sum()
     }
@@ -331,7 +333,9 @@ impl RefractedSkyLight {
             (0..TABLE_LEN)
                 .map(|k| {
                     let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
-                    self.sum_over_rings(water, c, mu, depth_m, factor, |r| r.phase_weighted[c][k])
+                    self.sum_over_rings(water, c, mu, depth_m, factor, |_, r| {
+                        r.phase_weighted[c][k]
+                    })
                 })
                 .collect()
         });
@@ -341,6 +345,60 @@ impl RefractedSkyLight {
             bottom_irradiance: self.irradiance_at_depth(water, depth_m, SkyLightMethod::Table),
         }
     }
+
+    /// As [`Self::at_depth`], with every sky patch's part weighted by `factor` at its own
+    /// azimuth relative to the view: the multiple-scattering correction depends on that
+    /// azimuth, and a ring's patches come from all of them.
+    pub fn at_depth_per_patch(
+        &self,
+        water: &WaterOptics,
+        depth_m: f64,
+        factor: PatchFactor,
+    ) -> SkyLightAtDepth {
+        let directions = view_directions(self.sun_azimuth);
+        let column = std::array::from_fn(|c| {
+            let phase = water.phase(c);
+            directions
+                .iter()
+                .map(|v| {
+                    let horizontal = (v.x * v.x + v.y * v.y).sqrt();
+                    self.sum_over_rings(water, c, v.z, depth_m, None, |ring, r| {
+                        r.patches
+                            .iter()
+                            .map(|(d, e)| {
+                                let norm = horizontal * (d.x * d.x + d.y * d.y).sqrt();
+                                let cos_dphi = if norm > 1e-12 {
+                                    ((d.x * v.x + d.y * v.y) / norm).clamp(-1.0, 1.0)
+                                } else {
+                                    -1.0
+                                };
+                                e.0[c] * phase.value(d.dot(*v)) * factor(c, ring, v.z, cos_dphi)
+                            })
+                            .sum()
+                    })
+                })
+                .collect()
+        });
+        SkyLightAtDepth {
+            depth_m,
+            column,
+            bottom_irradiance: self.irradiance_at_depth(water, depth_m, SkyLightMethod::Table),
+        }
+    }
+}
+
+/// The tables' view directions (upward, unit), in table order, for the sun's azimuth.
+fn view_directions(sun_azimuth: DVec3) -> Vec<DVec3> {
+    let across = DVec3::new(-sun_azimuth.y, sun_azimuth.x, 0.0);
+    (0..TABLE_LEN)
+        .map(|k| {
+            let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
+            let cos_dphi = 1.0 - 2.0 * (k % AZIMUTH_NODES) as f64 / (AZIMUTH_NODES - 1) as f64;
+            let sin_dphi = (1.0 - cos_dphi * cos_dphi).max(0.0).sqrt();
+            let sin_v = (1.0 - mu * mu).max(0.0).sqrt();
+            (sun_azimuth * cos_dphi + across * sin_dphi) * sin_v + DVec3::Z * mu
+        })
+        .collect()
 }
 
 /// The exact sky terms for one fixed depth, collapsed into one table (the frame's constant

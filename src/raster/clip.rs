@@ -53,11 +53,25 @@ impl ClipPlanes {
     }
 }
 
-/// A clipped convex polygon: a triangle cut by five planes has at most 8 vertices.
+/// Capacity of a clipped polygon: a triangle cut by five planes has at most 8 vertices in
+/// exact arithmetic; rounding on nearly coplanar slivers could add a few, and anything past
+/// the capacity is dropped rather than written out of bounds.
+const MAX_VERTICES: usize = 16;
+
+/// A clipped convex polygon.
 #[derive(Clone, Copy, Debug)]
 pub struct ClippedPolygon {
-    pub vertices: [ClipVertex; 9],
+    pub vertices: [ClipVertex; MAX_VERTICES],
     pub len: usize,
+}
+
+impl ClippedPolygon {
+    fn push(&mut self, v: ClipVertex) {
+        if self.len < MAX_VERTICES {
+            self.vertices[self.len] = v;
+            self.len += 1;
+        }
+    }
 }
 
 impl ClippedPolygon {
@@ -73,7 +87,7 @@ pub fn clip_triangle(triangle: [ClipVertex; 3], planes: &ClipPlanes) -> ClippedP
         source_bary: Vec3::ZERO,
     };
     let mut poly = ClippedPolygon {
-        vertices: [empty; 9],
+        vertices: [empty; MAX_VERTICES],
         len: 3,
     };
     poly.vertices[..3].copy_from_slice(&triangle);
@@ -87,7 +101,7 @@ pub fn clip_triangle(triangle: [ClipVertex; 3], planes: &ClipPlanes) -> ClippedP
 
     for plane in 0..5 {
         let mut out = ClippedPolygon {
-            vertices: [empty; 9],
+            vertices: [empty; MAX_VERTICES],
             len: 0,
         };
         let n = poly.len;
@@ -97,16 +111,14 @@ pub fn clip_triangle(triangle: [ClipVertex; 3], planes: &ClipPlanes) -> ClippedP
             let da = planes.distances(a.clip)[plane];
             let db = planes.distances(b.clip)[plane];
             if da >= 0.0 {
-                out.vertices[out.len] = a;
-                out.len += 1;
+                out.push(a);
             }
             if (da >= 0.0) != (db >= 0.0) {
                 let t = da / (da - db);
-                out.vertices[out.len] = ClipVertex {
+                out.push(ClipVertex {
                     clip: a.clip + (b.clip - a.clip) * t,
                     source_bary: a.source_bary + (b.source_bary - a.source_bary) * t as f32,
-                };
-                out.len += 1;
+                });
             }
         }
         poly = out;

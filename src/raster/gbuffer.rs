@@ -87,18 +87,8 @@ impl GBuffer {
     }
 }
 
-/// Interpolates the surviving triangle's attributes for every sample.
-pub fn resolve(visibility: &[VisSample], scene: &RasterScene, width: u32, height: u32) -> GBuffer {
-    let mut gbuffer = GBuffer {
-        width,
-        height,
-        samples: vec![GSample::SKY; visibility.len()],
-    };
-    resolve_into(visibility, scene, &mut gbuffer);
-    gbuffer
-}
-
-/// As [`resolve`], into an existing G-buffer of the same size (no allocation per pass).
+/// Interpolates the surviving triangle's attributes for every sample, into an existing
+/// G-buffer of the same size (no allocation per pass).
 pub fn resolve_into(visibility: &[VisSample], scene: &RasterScene, gbuffer: &mut GBuffer) {
     gbuffer
         .samples

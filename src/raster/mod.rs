@@ -71,27 +71,8 @@ pub fn setup_triangles(
         .collect()
 }
 
-/// Scan-converts `setups` into a visibility buffer (nearest fragment per pixel).
-pub fn visibility(
-    setups: &[TriangleSetup],
-    width: u32,
-    height: u32,
-    sample_offset: Vec2,
-    after_band: &(dyn Fn() + Sync),
-) -> Vec<VisSample> {
-    let mut buffer = vec![VisSample::EMPTY; (width * height) as usize];
-    visibility_into(
-        setups,
-        width,
-        height,
-        sample_offset,
-        &mut buffer,
-        after_band,
-    );
-    buffer
-}
-
-/// As [`visibility`], into an existing buffer of width × height samples.
+/// Scan-converts `setups` into a visibility buffer of width × height samples (the nearest
+/// fragment per pixel).
 pub fn visibility_into(
     setups: &[TriangleSetup],
     width: u32,

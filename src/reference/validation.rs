@@ -1,17 +1,22 @@
 //! The validation table: the fast models against the Monte Carlo reference over a fixed set
 //! of cases (`aquatint validate`, docs/accuracy.md).
 //!
-//! Every case is one channel of one water under a sun in a black sky, seen from one direction
-//! in air; the compared quantity is r_rs(0⁻) = L_u(0⁻)/E_d(0⁻), column plus bottom, with
-//! E_d(0⁻) the transmitted beam (as in `radiance::evaluate_monte_carlo`). Cases:
-//! - the paper's Table 1 waters (Fig. 5 a "fine day", 5 d "muddy") in R, G and B at 1 m, 8 m
-//!   and infinite depth over a bottom of albedo 0.1;
-//! - clear to turbid waters across 0.001 ≤ X = b_b/(a + b_b) ≤ 0.3 (a = 0.1 m⁻¹, b from X),
-//!   deep and 3 m over the same bottom;
+//! Every case is one channel of one water seen from one direction in air; the compared
+//! quantity is r_rs(0⁻) = L_u(0⁻)/E_d(0⁻), column plus bottom, with E_d(0⁻) the transmitted
+//! sun and sky (as in `radiance::evaluate_monte_carlo`). Groups:
 //!
-//! each with the sun at the zenith and 60° from it, seen at nadir and 40° from it (sun behind
-//! the viewer). All use n = 1.333 and the default particle lobe BZ(0.87, 0.45), the water the
-//! renderer uses.
+//! - `table-1`: the paper's Table 1 waters (Fig. 5 a "fine day", 5 d "muddy") in R, G and B
+//!   at 1 m, 8 m and infinite depth over a bottom of albedo 0.1, sun at the zenith and 60°
+//!   from it, seen at nadir and 40° from it with the sun behind the viewer, black sky;
+//! - `turbidity`: clear to turbid waters across 0.001 ≤ X = b_b/(a + b_b) ≤ 0.3 (a = 0.1 m⁻¹),
+//!   3 m deep and deep, in the same geometries;
+//! - `held-out`: geometry, waters and bottom away from the nodes the multiple-scattering
+//!   correction was calibrated on — X between nodes, sun at 30° and 45°, views at 20° and
+//!   60° looking across the sun's plane and toward the sun, a bottom of albedo 0.3;
+//! - `sky`: a clear sky (15 klx) with the sun at 40°, where the sky-light methods differ.
+//!
+//! All use n = 1.333 and the default particle lobe BZ(0.87, 0.45), the water the renderer
+//! uses.
 
 use super::ReferenceError;
 use crate::optics::model::WaterModel;
@@ -19,7 +24,7 @@ use crate::optics::sky_light::SkyLightMethod;
 use crate::optics::water::WaterOptics;
 use crate::radiance::{RadianceInputs, evaluate, evaluate_monte_carlo_channels};
 use crate::radiometry::Rgb;
-use crate::scene::presets::{PARTICLE_E_B, PARTICLE_E_F, PhaseSpec};
+use crate::scene::presets::{PARTICLE_E_B, PARTICLE_E_F, PhaseSpec, water_preset};
 use std::time::Instant;
 
 /// One row of the table.
@@ -33,6 +38,11 @@ pub struct Case {
     pub bottom_albedo: f64,
     pub sun_zenith_deg: f64,
     pub view_zenith_deg: f64,
+    /// Compass direction the viewer looks toward, with the sun in the south (180°): 0 puts
+    /// the sun behind the viewer.
+    pub view_azimuth_deg: f64,
+    /// A clear sky of this diffuse horizontal illuminance, or a black sky (0).
+    pub sky_illuminance_lux: f64,
 }
 
 impl Case {
@@ -64,10 +74,10 @@ impl Case {
             sun_azimuth_deg: 180.0,
             sun_normal_illuminance_lux: 100_000.0,
             view_zenith_deg: self.view_zenith_deg,
-            // Looking north with the sun in the south: the sun is behind the viewer.
-            view_azimuth_deg: 0.0,
-            sky: None,
-            sky_horizontal_illuminance_lux: 0.0,
+            view_azimuth_deg: self.view_azimuth_deg,
+            sky: (self.sky_illuminance_lux > 0.0)
+                .then_some(crate::sky::cie::CieDistribution::Clear),
+            sky_horizontal_illuminance_lux: self.sky_illuminance_lux,
             sky_light: SkyLightMethod::Table,
             colour_temperature_k: 6504.0,
         }
@@ -79,65 +89,113 @@ fn default_phase() -> crate::optics::phase::PhaseFunction {
         .expect("valid lobe")
 }
 
-const TABLE_1: [(&str, [f64; 3], [f64; 3]); 2] = [
-    (
-        "5a",
-        [0.03399, 0.03500, 0.03719],
-        [0.41135, 0.10853, 0.07463],
-    ),
-    (
-        "5d",
-        [0.06798, 0.17500, 0.07438],
-        [0.44535, 0.24853, 0.11821],
-    ),
-];
-
 /// The full table (`quick` = a subset of every group, for CI).
 pub fn cases(quick: bool) -> Vec<Case> {
+    let case =
+        |name: String, group, a: f64, b: f64, depth_m, bottom_albedo, sun, view, look, sky| Case {
+            name,
+            group,
+            absorption_per_m: a,
+            scattering_per_m: b,
+            depth_m,
+            bottom_albedo,
+            sun_zenith_deg: sun,
+            view_zenith_deg: view,
+            view_azimuth_deg: look,
+            sky_illuminance_lux: sky,
+        };
     let suns = [0.0, 60.0];
     let views = [0.0, 40.0];
     let mut out = Vec::new();
-    for (water, b, c) in TABLE_1 {
+    for (label, preset) in [("5a", "kaneda-fine-day"), ("5d", "kaneda-muddy")] {
+        let water = water_preset(preset).expect("a shipped preset");
         for (channel, name) in ["R", "G", "B"].iter().enumerate() {
+            let (a, b) = (
+                water.absorption_per_m[channel],
+                water.scattering_per_m[channel],
+            );
             for depth in [1.0, 8.0, f64::INFINITY] {
                 for sun in suns {
                     for view in views {
-                        out.push(Case {
-                            name: format!(
-                                "{water} {name} {} sun {sun}° view {view}°",
-                                depth_label(depth)
-                            ),
-                            group: "table-1",
-                            absorption_per_m: c[channel] - b[channel],
-                            scattering_per_m: b[channel],
-                            depth_m: depth,
-                            bottom_albedo: 0.1,
-                            sun_zenith_deg: sun,
-                            view_zenith_deg: view,
-                        });
+                        let title = format!(
+                            "{label} {name} {} sun {sun}° view {view}°",
+                            depth_label(depth)
+                        );
+                        out.push(case(
+                            title, "table-1", a, b, depth, 0.1, sun, view, 0.0, 0.0,
+                        ));
                     }
                 }
             }
         }
     }
     let backscatter = default_phase().backscatter_fraction();
+    let scattering_for = |x: f64, a: f64| x * a / ((1.0 - x) * backscatter);
     for x in [0.001, 0.003, 0.01, 0.03, 0.1, 0.2, 0.3] {
-        let a = 0.1;
-        let b = x * a / ((1.0 - x) * backscatter);
         for depth in [3.0, f64::INFINITY] {
             for sun in suns {
                 for view in views {
-                    out.push(Case {
-                        name: format!("X={x} {} sun {sun}° view {view}°", depth_label(depth)),
-                        group: "turbidity",
-                        absorption_per_m: a,
-                        scattering_per_m: b,
-                        depth_m: depth,
-                        bottom_albedo: 0.1,
-                        sun_zenith_deg: sun,
-                        view_zenith_deg: view,
-                    });
+                    let title = format!("X={x} {} sun {sun}° view {view}°", depth_label(depth));
+                    out.push(case(
+                        title,
+                        "turbidity",
+                        0.1,
+                        scattering_for(x, 0.1),
+                        depth,
+                        0.1,
+                        sun,
+                        view,
+                        0.0,
+                        0.0,
+                    ));
                 }
+            }
+        }
+    }
+    for x in [0.005, 0.05, 0.12, 0.25] {
+        for (depth, albedo) in [(2.0, 0.3), (f64::INFINITY, 0.0)] {
+            for sun in [30.0, 45.0] {
+                for view in [20.0, 60.0] {
+                    for (look, side) in [(90.0, "across"), (180.0, "toward the sun")] {
+                        let title = format!(
+                            "X={x} {} sun {sun}° view {view}° {side}",
+                            depth_label(depth)
+                        );
+                        out.push(case(
+                            title,
+                            "held-out",
+                            0.2,
+                            scattering_for(x, 0.2),
+                            depth,
+                            albedo,
+                            sun,
+                            view,
+                            look,
+                            0.0,
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    let fine_day_green = water_preset("kaneda-fine-day").expect("a shipped preset");
+    for (water, a, b) in [
+        (
+            "5a G",
+            fine_day_green.absorption_per_m[1],
+            fine_day_green.scattering_per_m[1],
+        ),
+        ("X=0.05", 0.2, scattering_for(0.05, 0.2)),
+    ] {
+        for depth in [8.0, f64::INFINITY] {
+            for view in [0.0, 40.0] {
+                let title = format!(
+                    "{water} {} clear sky, sun 40° view {view}°",
+                    depth_label(depth)
+                );
+                out.push(case(
+                    title, "sky", a, b, depth, 0.1, 40.0, view, 0.0, 15_000.0,
+                ));
             }
         }
     }
@@ -181,18 +239,25 @@ pub struct Row {
     pub models: Vec<ModelResult>,
 }
 
-/// Bound on |model/MC − 1| for a model on a case: the multiple-scattering correction within
-/// 3 % everywhere (the goal it was built for); plain QSS within 12 % where physics.md §8
-/// established it — X < 0.05 with the sun at the zenith, seen at nadir. Elsewhere plain QSS
-/// is reported, not bounded: it misses 15–25 % already at X ≈ 0.03 for an oblique sun or view
-/// (docs/accuracy.md). The printed equations are never bounded.
+/// Bound on |model/MC − 1| for a model on a case:
+/// - the multiple-scattering correction within 3 % (the goal it was built for) on the paper's
+///   waters, the turbidity sweep and the sky cases, and within 5 % on the held-out cases
+///   away from its calibration nodes (a bottom of albedo 0.3 in turbid shallow water is the
+///   worst: its k_bottom is calibrated at albedo 0.1; docs/accuracy.md);
+/// - plain QSS within 12 % where physics.md §8 established that bound — X < 0.05 with the
+///   sun at the zenith, seen at nadir. Elsewhere plain QSS is reported, not bounded: it
+///   misses 15–25 % already at X ≈ 0.03 for an oblique sun or view;
+/// - the printed equations are never bounded.
 pub fn bound(model: &str, case: &Case) -> Option<f64> {
     let physics_md_regime = case.backscatter_albedo() < 0.05
         && case.sun_zenith_deg == 0.0
         && case.view_zenith_deg == 0.0;
     match model {
+        "qss-ms" if case.group == "held-out" => Some(0.05),
         "qss-ms" => Some(0.03),
-        "qss" | "qss-effective-sun" if physics_md_regime => Some(0.12),
+        "qss" | "qss-effective-sun" if physics_md_regime && case.sky_illuminance_lux == 0.0 => {
+            Some(0.12)
+        }
         _ => None,
     }
 }

@@ -1,6 +1,6 @@
 //! The scene file as written: TOML, every table `deny_unknown_fields`, units in the field
 //! names, optional fields as `Option` so that defaults and presets are applied in one place
-//! (`super::validate`). docs/scene-format.md documents every field.
+//! (the `Validator` of `super`). docs/scene-format.md documents every field.
 
 use serde::Deserialize;
 

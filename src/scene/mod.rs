@@ -20,14 +20,7 @@ use glam::{DVec3, Vec3};
 pub use presets::PhaseSpec;
 use std::path::{Path, PathBuf};
 
-/// How linear radiance becomes display values.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ToneMap {
-    /// Exposure, then clip at 1 (what a camera sensor does).
-    Clip,
-    /// Exposure, then the ACES filmic curve (Narkowicz 2015 fit): highlights roll off.
-    Filmic,
-}
+pub use crate::composite::tone::ToneMap;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Output {
@@ -111,6 +104,15 @@ pub struct BottomSpec {
     /// Depth below the water level [m]; may be ∞.
     pub depth_m: f64,
     pub albedo: Rgb,
+}
+
+impl BottomSpec {
+    /// The depth as the renderer carries it: the G-buffer stores water depth in f32, and the
+    /// frame's per-depth tables must be built for exactly the value samples will carry, or
+    /// they would never be found (0.3 m is not an f32).
+    pub fn depth_as_rendered_m(&self) -> f64 {
+        self.depth_m as f32 as f64
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -389,25 +391,16 @@ impl Validator<'_> {
     fn sky(&self, t: file::SkyTable) -> Result<SkySpec, SceneError> {
         let at = |key| ("sky", None, key);
         let model = t.model.as_deref().unwrap_or("cie-clear");
-        let distribution = match model {
-            "black" => None,
-            "cie-clear" => Some(CieDistribution::Clear),
-            "cie-overcast" => Some(CieDistribution::Overcast),
-            other => {
-                let general = other
-                    .strip_prefix("cie-")
-                    .and_then(|n| n.parse::<u8>().ok())
-                    .and_then(CieDistribution::general);
-                Some(general.ok_or_else(|| {
-                    self.error(
-                        at("model"),
-                        format!("unknown sky \"{other}\"; expected \"black\", \"cie-clear\", \"cie-overcast\" or \"cie-1\" … \"cie-15\""),
-                    )
-                })?)
-            }
-        };
-        let overcast = matches!(distribution, Some(CieDistribution::Overcast))
-            || matches!(distribution, Some(CieDistribution::General { sky_type, .. }) if sky_type <= 5);
+        let distribution = CieDistribution::from_name(model).ok_or_else(|| {
+            self.error(
+                at("model"),
+                format!(
+                    "unknown sky \"{model}\"; expected {}",
+                    crate::sky::cie::SKY_NAMES
+                ),
+            )
+        })?;
+        let overcast = distribution.is_some_and(|d| d.is_overcast());
         let brightness = match (t.horizontal_illuminance_lux, t.zenith_luminance_cd_m2) {
             (Some(_), Some(_)) => {
                 return Err(self.error(
@@ -427,9 +420,9 @@ impl Validator<'_> {
                 0.0,
                 1e5,
             )?),
-            (None, None) => {
-                SkyBrightness::HorizontalIlluminanceLux(if overcast { 20_000.0 } else { 15_000.0 })
-            }
+            (None, None) => SkyBrightness::HorizontalIlluminanceLux(
+                CieDistribution::default_horizontal_illuminance_lux(distribution),
+            ),
         };
         let (zenith_default, horizon_default) = if overcast {
             (6500.0, 6500.0)

@@ -23,8 +23,8 @@ pub struct FrameMultipleScattering {
     pub sky_rings: Vec<[SourceCorrection; 3]>,
     /// At the effective sun's μ̄ (azimuth-averaged), per channel.
     pub sky_effective: [SourceCorrection; 3],
-    /// Diffuse reflectance of the underside of the surface, r_i.
-    pub internal_reflectance: f64,
+    /// Refractive index, for the bottom–surface interreflection.
+    pub refractive_index: f64,
     /// Everything above reduced for the scene's one depth, when it has one.
     pub at_constant_depth: Option<CorrectionAtDepth>,
 }
@@ -56,7 +56,7 @@ impl FrameMultipleScattering {
         let sun: [SourceCorrection; 3] = std::array::from_fn(|c| table.for_source(x.0[c], mu_sun));
         let sky_effective: [SourceCorrection; 3] =
             std::array::from_fn(|c| table.for_diffuse(x.0[c], mean.0[c]));
-        let internal_reflectance = fresnel::diffuse_reflectance(1.0 / water.refractive_index());
+        let refractive_index = water.refractive_index();
         let at_constant_depth = constant_depth_m.map(|depth_m| CorrectionAtDepth {
             depth_m,
             sun: std::array::from_fn(|c| sun[c].at_depth(c_prime.0[c] * depth_m)),
@@ -64,7 +64,7 @@ impl FrameMultipleScattering {
             interreflection: Rgb(std::array::from_fn(|c| {
                 crate::optics::bottom::surface_bottom_interreflection(
                     bottom_albedo.0[c],
-                    internal_reflectance,
+                    refractive_index,
                     c_prime.0[c] * depth_m,
                 )
             })),
@@ -77,7 +77,7 @@ impl FrameMultipleScattering {
                 .map(|mu0| std::array::from_fn(|c| table.for_diffuse(x.0[c], mu0)))
                 .collect(),
             sky_effective,
-            internal_reflectance,
+            refractive_index,
             at_constant_depth,
             x,
         }
@@ -235,7 +235,7 @@ impl FrameLighting {
             sky,
             scene.water.optics(),
             scene.bottom.albedo,
-            Some(scene.bottom.depth_m),
+            Some(scene.bottom.depth_as_rendered_m()),
             scene.water.model,
             scene.water.sky_light,
         )
@@ -303,14 +303,40 @@ impl FrameLighting {
                 constant_depth_m,
             )
         });
+        if let Some(m) = &multiple_scattering {
+            let largest = multiple_scattering::X_NODES[multiple_scattering::X_NODES.len() - 1];
+            if m.x.0.iter().any(|&x| x > largest) {
+                notes.push(format!(
+                    "model \"qss-ms\": the water's X = b_b/(a+b_b) = {:.3?} exceeds the correction table's {largest}; the factors at {largest} are used",
+                    m.x.0
+                ));
+            }
+        }
         let sky_at_depth = match (constant_depth_m, sky_method) {
             (Some(depth), SkyLightMethod::Table) => {
-                let factor = |c: usize, ring: usize, mu: f64, depth: f64| {
-                    multiple_scattering
-                        .as_ref()
-                        .map_or(1.0, |m| m.sky_column_factor(&water, c, ring, mu, depth))
-                };
-                Some(sky_below.at_depth(&water, depth, Some(&factor)))
+                Some(match &multiple_scattering {
+                    None => sky_below.at_depth(&water, depth, None),
+                    Some(m) => {
+                        // Each sky patch corrected at its own azimuth from the view: the
+                        // rings' azimuth-resolved corrections, reduced to this depth.
+                        let c_prime = water.qss_attenuation();
+                        let per_ring: Vec<[DepthCorrection; 3]> = sky_below
+                            .ring_cosines()
+                            .into_iter()
+                            .map(|mu0| {
+                                std::array::from_fn(|c| {
+                                    MultipleScattering::shipped()
+                                        .for_source(m.x.0[c], mu0)
+                                        .at_depth(c_prime.0[c] * depth)
+                                })
+                            })
+                            .collect();
+                        let factor = |c: usize, ring: usize, mu: f64, cos_dphi: f64| {
+                            per_ring[ring][c].factors(mu, cos_dphi).column
+                        };
+                        sky_below.at_depth_per_patch(&water, depth, &factor)
+                    }
+                })
             }
             _ => None,
         };

@@ -18,7 +18,7 @@ use crate::optics::spectral::albedo::albedo_basis;
 use crate::optics::spectral::{
     BandsError, SpectralBands, pure_water_absorption_per_m, pure_water_scattering_per_m,
 };
-use crate::optics::water::WaterOptics;
+use crate::optics::water::{MIN_ABSORPTION_PER_M, WaterOptics};
 use crate::radiometry::{Irradiance, Radiance, Rgb};
 use crate::scene::{Scene, SkyBrightness};
 use crate::sky::Sky;
@@ -43,7 +43,6 @@ pub struct SpectralLighting {
     groups: Vec<BandGroup>,
     /// Per band, the linear map from an RGB albedo to the band's reflectance.
     reflectance: Vec<[f64; 3]>,
-    band_count: usize,
 }
 
 impl SpectralLighting {
@@ -90,7 +89,7 @@ impl SpectralLighting {
             .collect();
 
         let groups = (0..n.div_ceil(3))
-            .map(|g| {
+            .map(|g| -> Result<BandGroup, BandsError> {
                 let slots: [usize; 3] = std::array::from_fn(|s| (3 * g + s).min(n - 1));
                 let real: [bool; 3] = std::array::from_fn(|s| 3 * g + s < n);
                 let pick = |values: &[f64]| Rgb(slots.map(|k| values[k]));
@@ -132,37 +131,33 @@ impl SpectralLighting {
                     },
                 };
                 let phases: [PhaseFunction; 3] = std::array::from_fn(|_| phase.clone());
+                // Band means of a valid coefficient can round just below the floor: keep them on it.
                 let optics = WaterOptics::with_phases(
                     water.refractive_index,
-                    pick(&absorption),
-                    pick(&scattering),
+                    pick(&absorption).map(|a| a.max(MIN_ABSORPTION_PER_M)),
+                    pick(&scattering).map(|b| b.max(0.0)),
                     phases,
                 )
-                .expect("band coefficients of a validated water are valid");
-                BandGroup {
+                .map_err(|e| BandsError::Water(e.to_string()))?;
+                Ok(BandGroup {
                     frame: FrameLighting::from_parts(
                         sun,
                         sky,
                         optics,
                         pick(&bottom),
-                        Some(scene.bottom.depth_m),
+                        Some(scene.bottom.depth_as_rendered_m()),
                         water.model,
                         water.sky_light,
                     ),
                     bands: slots,
                     to_rgb,
-                }
+                })
             })
-            .collect();
+            .collect::<Result<Vec<_>, _>>()?;
         Ok(SpectralLighting {
             groups,
             reflectance,
-            band_count: n,
         })
-    }
-
-    pub fn band_count(&self) -> usize {
-        self.band_count
     }
 
     /// Notes of the first group (every group skips the same terms).

@@ -5,7 +5,7 @@
 use super::frame::FrameLighting;
 use crate::optics::model::WaterModel;
 use crate::optics::multiple_scattering::{Factors, ViewCell};
-use crate::optics::{bottom, fresnel, interface, paper, qss};
+use crate::optics::{bottom, fresnel, paper, qss};
 use crate::radiometry::{Radiance, Rgb};
 use glam::DVec3;
 
@@ -68,11 +68,9 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
 
     // The refracted view ray inside the water (Snell), reversed: the direction light travels
     // toward the camera, and μ its cosine with the upward vertical (the layer's axis).
-    let eta = 1.0 / n;
-    let Some(cos_transmitted) = fresnel::refracted_cosine(cos_incident, n) else {
+    let Some(refracted) = fresnel::refract(view, normal, n) else {
         return terms;
     };
-    let refracted = view * eta + normal * (eta * cos_incident - cos_transmitted);
     let view_up = -refracted;
     let mu = view_up.z.max(0.0);
     let at = frame.sky_below.coordinates(view_up);
@@ -161,7 +159,7 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
                     m.sky_effective[c].factors(tau, mu, 0.0).bottom,
                     bottom::surface_bottom_interreflection(
                         frame.bottom_albedo.0[c],
-                        m.internal_reflectance,
+                        m.refractive_index,
                         tau,
                     ),
                 ),
@@ -210,9 +208,11 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
     }
     terms.column_below = Radiance(column);
     terms.bottom_below = Radiance(from_bottom);
-    // Exit through the surface: T/n², the radiance law (E3/E4).
-    terms.column_leaving = interface::radiance_leaving_water(terms.column_below, cos_incident, n);
-    terms.bottom_leaving = interface::radiance_leaving_water(terms.bottom_below, cos_incident, n);
+    // Exit through the surface: T/n² with T = 1 − R, the radiance law (E3/E4;
+    // `interface::radiance_leaving_water`, with R already at hand).
+    let exit = (1.0 - reflectance) / (n * n);
+    terms.column_leaving = terms.column_below * exit;
+    terms.bottom_leaving = terms.bottom_below * exit;
     terms
 }
 

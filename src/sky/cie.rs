@@ -66,7 +66,41 @@ const GENERAL_TYPES: [(usize, usize); 15] = [
     (6, 6),
 ];
 
+/// The sky names of scene files and of `--sky`.
+pub const SKY_NAMES: &str = "\"black\", \"cie-clear\", \"cie-overcast\" or \"cie-1\" … \"cie-15\"";
+
 impl CieDistribution {
+    /// The sky named `name` ([`SKY_NAMES`]): `Some(None)` is the black sky, `None` an
+    /// unknown name.
+    pub fn from_name(name: &str) -> Option<Option<CieDistribution>> {
+        match name {
+            "black" => Some(None),
+            "cie-clear" => Some(Some(CieDistribution::Clear)),
+            "cie-overcast" => Some(Some(CieDistribution::Overcast)),
+            other => other
+                .strip_prefix("cie-")
+                .and_then(|n| n.parse::<u8>().ok())
+                .and_then(CieDistribution::general)
+                .map(Some),
+        }
+    }
+
+    /// Whether this is an overcast sky: Moon–Spencer, or a general type 1–5.
+    pub fn is_overcast(&self) -> bool {
+        matches!(self, CieDistribution::Overcast)
+            || matches!(self, CieDistribution::General { sky_type, .. } if *sky_type <= 5)
+    }
+
+    /// The default diffuse horizontal illuminance [lux] of a sky: 20 000 overcast, 15 000
+    /// otherwise, 0 for the black sky.
+    pub fn default_horizontal_illuminance_lux(sky: Option<CieDistribution>) -> f64 {
+        match sky {
+            None => 0.0,
+            Some(d) if d.is_overcast() => 20_000.0,
+            Some(_) => 15_000.0,
+        }
+    }
+
     /// The CIE general sky of type 1–15, or `None` for any other number.
     pub fn general(sky_type: u8) -> Option<CieDistribution> {
         let (g, i) = *GENERAL_TYPES.get((sky_type as usize).checked_sub(1)?)?;

@@ -10,8 +10,7 @@ use crate::optics::spectral::colour::xyz_to_rgb;
 use crate::optics::spectral::daylight::daylight_chromaticity;
 use crate::radiometry::Rgb;
 
-/// Valid range of the CIE daylight-locus polynomials [K].
-pub const CCT_RANGE_K: std::ops::RangeInclusive<f64> = 4000.0..=25000.0;
+pub use crate::optics::spectral::daylight::CCT_RANGE_K;
 
 /// Linear Rec. 709 RGB of unit luminance (Y = 1) for the daylight chromaticity at `cct_k`
 /// (clamped to [`CCT_RANGE_K`]).

@@ -58,10 +58,6 @@ impl Sky {
         self.zenith_luminance_cd_m2
     }
 
-    pub fn distribution(&self) -> CieDistribution {
-        self.distribution
-    }
-
     /// Radiance arriving from `direction` (unit, pointing toward the sky element). Directions
     /// below the horizon see the horizon's radiance.
     #[inline]

@@ -89,11 +89,6 @@ impl Sun {
             Radiance::ZERO
         }
     }
-
-    /// Angular radius of the disk [rad].
-    pub fn angular_radius(&self) -> f64 {
-        SUN_ANGULAR_RADIUS_RAD
-    }
 }
 
 #[cfg(test)]

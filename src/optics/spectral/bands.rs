@@ -22,6 +22,8 @@ pub enum BandsError {
     Count(usize),
     #[error("{0} spectral bands cannot represent the three albedo basis spectra")]
     AlbedoBasis(usize),
+    #[error("the water's band coefficients are not valid: {0}")]
+    Water(String),
 }
 
 /// n equal-width bands over 400–700 nm, with the per-band weights of the conversions

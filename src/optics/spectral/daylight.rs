@@ -15,8 +15,6 @@
 //! M = 0.0241 + 0.2562x − 0.7341y, M1 = (−1.3515 − 1.7703x + 5.9114y)/M,
 //! M2 = (0.0300 − 31.4424x + 30.0717y)/M.
 
-use crate::sky::colour::CCT_RANGE_K;
-
 /// First wavelength of [`DAYLIGHT_BASIS`] [nm].
 pub const DAYLIGHT_BASIS_START_NM: f64 = 380.0;
 /// Last wavelength of [`DAYLIGHT_BASIS`] [nm].
@@ -28,11 +26,12 @@ pub const DAYLIGHT_BASIS_STEP_NM: f64 = 5.0;
 /// ITS-68 scale; CIE 15:2004 Table T.1 note 5).
 pub const D65_CCT_K: f64 = 6500.0 * 1.4388 / 1.4380;
 
+/// Valid range of the CIE daylight-locus polynomials [K].
+pub const CCT_RANGE_K: std::ops::RangeInclusive<f64> = 4000.0..=25000.0;
+
 /// CIE daylight-locus chromaticity (x, y) at `cct_k`, clamped to [`CCT_RANGE_K`]
 /// (CIE 15:2004 eq. 3.3 and 3.2).
-///
-/// The same formula as inside `crate::sky::colour::daylight_rgb` (private there); the test
-/// `the_matrix_is_the_sky_colour_one` in `colour.rs` pins the two together.
+/// `crate::sky::colour::daylight_rgb` is this chromaticity through the sRGB matrix.
 pub fn daylight_chromaticity(cct_k: f64) -> (f64, f64) {
     let t = cct_k.clamp(*CCT_RANGE_K.start(), *CCT_RANGE_K.end());
     let x = if t <= 7000.0 {

@@ -8,18 +8,19 @@
 //! (μ, cos Δφ):
 //! - k_column = MC(black bottom) / QSS column;
 //! - k_bottom = (MC(albedo 0.1) − MC(black bottom)) / (QSS bottom(albedo 0.1) · f_ir), where
-//!   f_ir = 1/(1 − 0.1 r_i t_d(τ′)²) is the analytic bottom–surface interreflection
+//!   f_ir = 1/(1 − 0.1 ρ(τ′)) is the analytic bottom–surface interreflection
 //!   (`optics::bottom::surface_bottom_interreflection`), which the renderer applies with the
 //!   scene's own albedo, so that k_bottom holds only what is left.
 //!
 //! Units are optical: c′ = a + b_b = 1 m⁻¹, so a = 1 − X, b = X/B and the depth is τ′ = c′z,
 //! written as s = τ′/(1 + τ′). Same seed → same table, on any number of threads.
 //!
-//! Where the bottom is too deep to matter, k_bottom is a difference of two nearly equal
-//! Monte Carlo numbers and mostly noise. Every k_bottom whose standard error exceeds 5 % (of
-//! max(|k|, 1)) is replaced by the value at the next shallower depth node of the same
-//! (X, μ0′, μ, cos Δφ), and its standard error is written as −1 to mark it. Those nodes
-//! weigh little: there the bottom term is a small part of the radiance.
+//! Where the bottom is deep, k_bottom is a difference of two nearly equal Monte Carlo numbers
+//! and mostly noise. Every k_bottom whose standard error exceeds 25 % of it is replaced by a
+//! log-linear extrapolation along the depth axis from the last two well-measured shallower
+//! nodes of the same (X, μ0′, μ, cos Δφ) (the ratio falls about exponentially with depth in
+//! turbid water), and its standard error is written as −1 to mark it. Those nodes weigh
+//! little: there the bottom term is a small part of the radiance.
 //!
 //!   cargo run --release -p aquatint-tools --bin make_ms_correction -- --regularise RAW.csv
 //!
@@ -29,7 +30,6 @@
 use aquatint::optics::bottom::{
     attenuated_to_depth, bottom_radiance, surface_bottom_interreflection,
 };
-use aquatint::optics::fresnel;
 use aquatint::optics::multiple_scattering::{
     BOTTOM_CALIBRATION_ALBEDO, CALIBRATED_E_B, CALIBRATED_E_F, CALIBRATED_REFRACTIVE_INDEX,
     COS_DPHI_NODES, DEPTH_NODES, MU_NODES, MU0_NODES, X_NODES, depth_of_node,
@@ -59,33 +59,54 @@ fn print_row(r: &Row) {
     );
 }
 
-/// Divides out the analytic interreflection and replaces noisy k_bottom by the value at the
-/// next shallower depth node (see the module docs). Rows must be in generation order: depth
-/// nodes of one (X) block ascending.
+/// Divides out the analytic interreflection and replaces noisy k_bottom by an extrapolation
+/// along the depth axis from the last two well-measured shallower nodes of the same
+/// (X, μ0′, μ, cos Δφ) (see the module docs). Rows must be in generation order: depth nodes
+/// of one X block ascending.
 fn regularise_bottom(rows: &mut [Row]) {
     use std::collections::HashMap;
-    let internal = fresnel::diffuse_reflectance(1.0 / CALIBRATED_REFRACTIVE_INDEX);
-    let mut last_good: HashMap<[u64; 4], f64> = HashMap::new();
+    let mut good: HashMap<[u64; 4], Vec<(f64, f64)>> = HashMap::new();
     for r in rows.iter_mut() {
         let [x, s, mu0, mu, c] = r.node;
+        let key = [x.to_bits(), mu0.to_bits(), mu.to_bits(), c.to_bits()];
         if s == 0.0 {
             // Zero depth: the analytic interreflection is the whole story.
             r.k_bottom = (1.0, 0.0);
+            good.entry(key).or_default().push((s, 1.0));
             continue;
         }
-        let tau = depth_of_node(s);
-        let f_ir = surface_bottom_interreflection(BOTTOM_CALIBRATION_ALBEDO, internal, tau);
+        let f_ir = surface_bottom_interreflection(
+            BOTTOM_CALIBRATION_ALBEDO,
+            CALIBRATED_REFRACTIVE_INDEX,
+            depth_of_node(s),
+        );
         if r.k_bottom.1 > 0.0 {
             r.k_bottom = (r.k_bottom.0 / f_ir, r.k_bottom.1 / f_ir);
         }
-        let key = [x.to_bits(), mu0.to_bits(), mu.to_bits(), c.to_bits()];
         let (k, se) = r.k_bottom;
-        let noisy = se > 0.05 * k.abs().max(1.0);
-        if noisy {
-            r.k_bottom = (*last_good.get(&key).unwrap_or(&1.0), -1.0);
-        } else if se > 0.0 {
-            last_good.insert(key, k);
+        let measured = se > 0.0 && k > 0.0 && se <= NOISE_LIMIT * k;
+        let history = good.entry(key).or_default();
+        if measured {
+            history.push((s, k));
+        } else if se != 0.0 || s < 1.0 {
+            r.k_bottom = (extrapolate(history, s), -1.0);
         }
+    }
+}
+
+/// The relative standard error above which a k_bottom is replaced.
+const NOISE_LIMIT: f64 = 0.25;
+
+/// k at depth node `s` from the last two measured (s, k): log-linear in s (the bottom's
+/// ratio falls roughly exponentially with depth), clamped to [0.02, 1.5].
+fn extrapolate(history: &[(f64, f64)], s: f64) -> f64 {
+    match history {
+        [.., (s1, k1), (s2, k2)] if s2 > s1 => {
+            let rate = (k2 / k1).ln() / (s2 - s1);
+            (k2 * (rate * (s - s2)).exp()).clamp(0.02, 1.5)
+        }
+        [.., (_, k)] => *k,
+        [] => 1.0,
     }
 }
 
@@ -102,7 +123,7 @@ fn header() {
         "# cos_dphi = azimuth between the refracted sun's and the view light's propagation (-1: sun behind the viewer)"
     );
     println!(
-        "# k_bottom_se = -1 marks a noisy k_bottom replaced by the next shallower node's value"
+        "# k_bottom_se = -1 marks a noisy k_bottom replaced by extrapolation along the depth axis"
     );
     println!("x,s,mu0,mu,cos_dphi,k_column,k_column_se,k_bottom,k_bottom_se");
 }
