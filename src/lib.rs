@@ -6,6 +6,7 @@
 
 pub mod camera;
 pub mod composite;
+pub mod diff;
 pub mod geometry;
 pub mod load;
 pub mod numeric;

@@ -1,6 +1,7 @@
 //! Command-line interface: argument parsing (clap), progress bars, messages, exit codes.
 //! No rendering logic lives here; it calls the library's stages in order.
 
+mod diff;
 mod radiance;
 mod render;
 mod validate;
@@ -27,13 +28,17 @@ enum Command {
     Radiance(Box<radiance::RadianceArgs>),
     /// Check the fast models against the Monte Carlo reference over a table of cases.
     Validate(validate::ValidateArgs),
+    /// Compare two images (PNG or EXR): metrics, heat map, exit code 0 pass, 1 fail, 2 error.
+    Diff(Box<diff::DiffArgs>),
 }
 
 /// Parses the command line, runs the command, and maps failure to exit code 1 (clap itself
-/// exits with 2 on a usage error).
+/// exits with 2 on a usage error; `diff` uses 1 for "the images differ" and 2 for errors).
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        // diff has three outcomes (pass, fail, error), so it makes its own exit code.
+        Command::Diff(args) => return diff::run(*args),
         Command::Render(args) => render::run(args),
         Command::Radiance(args) => radiance::run(*args),
         Command::Validate(args) => validate::run_command(args),

@@ -1,6 +1,7 @@
 //! `aquatint render SCENE.toml -o OUT.png`.
 
 use aquatint::composite::tone::to_display;
+use aquatint::output::exr::write_exr;
 use aquatint::output::png::write_png;
 use aquatint::render::{RenderSettings, prepare, progress_total, render};
 use aquatint::scene::load_scene;
@@ -14,7 +15,8 @@ use std::time::Instant;
 pub struct RenderArgs {
     /// The scene file (TOML; see docs/scene-format.md).
     scene: PathBuf,
-    /// Where to write the PNG.
+    /// Where to write the image: `.png` (8-bit sRGB, exposed and tone mapped) or `.exr`
+    /// (linear light in cd m⁻², before exposure and tone mapping).
     #[arg(short, long)]
     output: PathBuf,
     /// Image width in pixels (overrides [output] width).
@@ -39,6 +41,7 @@ pub struct RenderArgs {
 
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let start = Instant::now();
+    let format = output_format(&args.output)?;
     let scene = load_scene(&args.scene)?;
     let mut settings = RenderSettings::from_scene(&scene);
     if let Some(w) = args.width {
@@ -93,8 +96,13 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     let render_time = render_start.elapsed();
 
-    let display = to_display(&image, scene.output.exposure_ev100, scene.output.tone_map);
-    write_png(&args.output, &display)?;
+    match format {
+        OutputFormat::Png => write_png(
+            &args.output,
+            &to_display(&image, scene.output.exposure_ev100, scene.output.tone_map),
+        )?,
+        OutputFormat::Exr => write_exr(&args.output, &image)?,
+    }
     if !args.quiet {
         eprintln!(
             "wrote {}: {}×{}, {} sample{}/pixel, {} triangles, {:.2} s (load {:.2} s, render {:.2} s)",
@@ -122,4 +130,25 @@ fn check_side(flag: &str, v: u32) -> anyhow::Result<u32> {
         "{flag} {v}: must lie in [1, 16384]"
     );
     Ok(v)
+}
+
+enum OutputFormat {
+    Png,
+    Exr,
+}
+
+/// The image format from the output file's extension, checked before any work is done.
+fn output_format(path: &std::path::Path) -> anyhow::Result<OutputFormat> {
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match extension.as_deref() {
+        Some("png") => Ok(OutputFormat::Png),
+        Some("exr") => Ok(OutputFormat::Exr),
+        _ => anyhow::bail!(
+            "-o {}: the output must end in .png (display image) or .exr (linear light)",
+            path.display()
+        ),
+    }
 }

@@ -1,5 +1,5 @@
 //! Mesh loaders: OBJ (+ MTL) and glTF 2.0 (`.gltf`, `.glb`) files into a [`Model`] in site
-//! axes (z up).
+//! axes (z up); and finished images (PNG, EXR) read back for comparison ([`picture`]).
 //!
 //! One file per format. Each loader reads the bytes itself and hands the parsing to a crate
 //! (`tobj`, `gltf`), but does everything that touches the filesystem or trusts the file on
@@ -11,6 +11,7 @@
 mod error;
 mod gltf;
 mod obj;
+pub mod picture;
 mod texture;
 
 pub use error::LoadError;

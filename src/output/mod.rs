@@ -1,6 +1,7 @@
 //! Writers. Every file is written to a temporary name beside the target and renamed into
 //! place, so a failed or interrupted run never leaves a half-written image.
 
+pub mod exr;
 pub mod png;
 
 use std::path::{Path, PathBuf};

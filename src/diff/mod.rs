@@ -1,0 +1,195 @@
+//! Image comparison: exact metrics (RMSE, PSNR, largest difference, share of pixels over a
+//! tolerance), the perceptual ones (FLIP, CIEDE2000) and heat maps, for `aquatint diff` and
+//! the golden-image suite. Pure: pictures in, numbers and maps out; reading and writing the
+//! files is `load::picture`'s and `output`'s.
+//!
+//! Display images (PNG) are compared as the viewer sees them: the exact metrics on the
+//! sRGB-encoded values in [0, 1], LDR-FLIP, and ΔE2000 in CIELAB (D65). Linear-light images
+//! (EXR) get the exact metrics on the linear values and HDR-FLIP; ΔE2000 is not defined for
+//! them, since CIELAB needs a display white.
+
+mod colour_difference;
+mod exact;
+mod flip;
+mod heatmap;
+
+pub use colour_difference::{De2000Summary, de2000_map};
+pub use exact::{ExactMetrics, WorstPixel, exact_metrics};
+pub use flip::flip_map;
+pub use heatmap::{HeatmapScale, heatmap};
+
+use crate::load::picture::{Encoding, Picture};
+
+/// The viewing condition FLIP assumes, in pixels per degree of visual angle: NVIDIA's default,
+/// a 0.7 m wide 3840-pixel monitor seen from 0.7 m.
+pub const DEFAULT_PIXELS_PER_DEGREE: f32 = flip_rs::DEFAULT_PPD;
+
+/// Why two pictures cannot be compared.
+#[derive(Debug, thiserror::Error)]
+pub enum DiffError {
+    #[error(
+        "the images differ in size: A is {a_width} × {a_height} pixels, B is \
+         {b_width} × {b_height}; compare images of the same size"
+    )]
+    SizeMismatch {
+        a_width: u32,
+        a_height: u32,
+        b_width: u32,
+        b_height: u32,
+    },
+    #[error(
+        "A is {a} and B is {b}: a display image (PNG) and a linear-light image (EXR) cannot be \
+         compared; convert one of them first"
+    )]
+    EncodingMismatch { a: &'static str, b: &'static str },
+    #[error("FLIP: {0}")]
+    Flip(String),
+}
+
+/// What to compare with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CompareOptions {
+    /// A pixel counts as "over tolerance" when any channel differs by more than this (in the
+    /// picture's units: encoded [0, 1] for PNG, linear for EXR).
+    pub pixel_tolerance: f64,
+    /// FLIP's viewing condition.
+    pub pixels_per_degree: f32,
+}
+
+impl Default for CompareOptions {
+    fn default() -> Self {
+        CompareOptions {
+            pixel_tolerance: 0.0,
+            pixels_per_degree: DEFAULT_PIXELS_PER_DEGREE,
+        }
+    }
+}
+
+/// Every metric of one comparison of A (the reference) with B (the test image), with the
+/// per-pixel maps the heat maps are drawn from.
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    pub width: u32,
+    pub height: u32,
+    pub encoding: Encoding,
+    pub exact: ExactMetrics,
+    /// FLIP per pixel, in [0, 1] (LDR-FLIP for display images, HDR-FLIP for linear light).
+    pub flip: Vec<f32>,
+    /// Mean of `flip`, pooled as NVIDIA's tool does (f32, row-major).
+    pub flip_mean: f64,
+    /// ΔE2000 per pixel and its statistics; `None` for linear-light images.
+    pub de2000: Option<(Vec<f32>, De2000Summary)>,
+}
+
+/// Compares `b` against the reference `a`.
+pub fn compare(
+    a: &Picture,
+    b: &Picture,
+    options: &CompareOptions,
+) -> Result<Comparison, DiffError> {
+    if (a.width, a.height) != (b.width, b.height) {
+        return Err(DiffError::SizeMismatch {
+            a_width: a.width,
+            a_height: a.height,
+            b_width: b.width,
+            b_height: b.height,
+        });
+    }
+    if a.encoding != b.encoding {
+        return Err(DiffError::EncodingMismatch {
+            a: encoding_name(a.encoding),
+            b: encoding_name(b.encoding),
+        });
+    }
+    let exact = exact_metrics(a, b, options.pixel_tolerance);
+    let (flip, flip_mean) = flip_map(a, b, options.pixels_per_degree)?;
+    let de2000 = match a.encoding {
+        Encoding::DisplaySrgb => Some(de2000_map(a, b)),
+        Encoding::LinearLight => None,
+    };
+    Ok(Comparison {
+        width: a.width,
+        height: a.height,
+        encoding: a.encoding,
+        exact,
+        flip,
+        flip_mean,
+        de2000,
+    })
+}
+
+/// "display sRGB (PNG)" or "linear light (EXR)", for messages.
+pub fn encoding_name(encoding: Encoding) -> &'static str {
+    match encoding {
+        Encoding::DisplaySrgb => "display sRGB (PNG)",
+        Encoding::LinearLight => "linear light (EXR)",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn picture(width: u32, height: u32, encoding: Encoding, value: f32) -> Picture {
+        Picture {
+            width,
+            height,
+            encoding,
+            bits_per_channel: 8,
+            rgb: vec![[value; 3]; (width * height) as usize],
+        }
+    }
+
+    #[test]
+    fn different_sizes_are_refused_with_both_sizes_named() {
+        let a = picture(4, 3, Encoding::DisplaySrgb, 0.5);
+        let b = picture(3, 4, Encoding::DisplaySrgb, 0.5);
+        let err = compare(&a, &b, &CompareOptions::default()).unwrap_err();
+        let text = err.to_string();
+        assert!(text.contains("4 × 3") && text.contains("3 × 4"), "{text}");
+    }
+
+    #[test]
+    fn png_against_exr_is_refused() {
+        let a = picture(2, 2, Encoding::DisplaySrgb, 0.5);
+        let b = picture(2, 2, Encoding::LinearLight, 0.5);
+        let err = compare(&a, &b, &CompareOptions::default()).unwrap_err();
+        assert!(matches!(err, DiffError::EncodingMismatch { .. }));
+    }
+
+    #[test]
+    fn identical_pictures_have_no_difference_by_any_metric() {
+        let a = Picture {
+            width: 3,
+            height: 2,
+            encoding: Encoding::DisplaySrgb,
+            bits_per_channel: 8,
+            rgb: vec![
+                [0.1, 0.2, 0.3],
+                [0.9, 0.5, 0.0],
+                [1.0, 1.0, 1.0],
+                [0.0, 0.0, 0.0],
+                [0.4, 0.4, 0.8],
+                [0.7, 0.1, 0.2],
+            ],
+        };
+        let c = compare(&a, &a.clone(), &CompareOptions::default()).unwrap();
+        assert_eq!(c.exact.rmse, 0.0);
+        assert_eq!(c.exact.max_abs, 0.0);
+        assert_eq!(c.exact.psnr_db, None);
+        assert_eq!(c.exact.percent_over_tolerance, 0.0);
+        assert_eq!(c.flip_mean, 0.0);
+        let (_, de) = c.de2000.unwrap();
+        assert_eq!((de.mean, de.p95, de.max), (0.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn linear_light_pictures_have_no_de2000() {
+        let a = picture(2, 2, Encoding::LinearLight, 2.0);
+        let b = picture(2, 2, Encoding::LinearLight, 2.5);
+        let c = compare(&a, &b, &CompareOptions::default()).unwrap();
+        assert!(c.de2000.is_none());
+        assert!((c.exact.max_abs - 0.5).abs() < 1e-12);
+        assert!(c.flip_mean > 0.0);
+    }
+}

@@ -1,0 +1,226 @@
+//! Reading a finished image back for comparison (`aquatint diff`, the golden-image suite):
+//! PNG at 8 or 16 bits per channel, and OpenEXR.
+//!
+//! A PNG holds display-referred, sRGB-encoded values; an EXR holds scene-referred linear
+//! light. The two are compared by different metrics (LDR- against HDR-FLIP, ΔE2000 only for
+//! display images), so the picture keeps which one it is. Samples stay as the file encodes
+//! them: PNG codes scaled to [0, 1] (not linearised), EXR values as they are.
+//!
+//! As for textures, the `image` decoders are told the size limit before decoding and run
+//! behind `catch_unwind`, since the crate warns they may panic on hostile input.
+
+use image::{DynamicImage, ImageDecoder, ImageFormat, ImageReader, Limits};
+use std::panic::{self, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+
+/// What the samples of a [`Picture`] mean.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Encoding {
+    /// sRGB-encoded display values in [0, 1] (PNG).
+    DisplaySrgb,
+    /// Linear light, any non-negative value (EXR).
+    LinearLight,
+}
+
+/// An image read for comparison: RGB, row-major from the top-left pixel, alpha dropped.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Picture {
+    pub width: u32,
+    pub height: u32,
+    pub encoding: Encoding,
+    /// Bits per channel in the file (8 or 16 for PNG, 16 or 32 for EXR).
+    pub bits_per_channel: u32,
+    pub rgb: Vec<[f32; 3]>,
+}
+
+/// Largest picture read, in pixels: 16384 × 16384 (3 GiB as f32 RGB). Larger images are
+/// refused from their header, before any pixel is decoded.
+pub const MAX_PICTURE_PIXELS: u64 = 16_384 * 16_384;
+
+/// Why a picture could not be read; every message starts with the path.
+#[derive(Debug, thiserror::Error)]
+pub enum PictureError {
+    #[error("{path}: cannot read the file: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{path}: not a PNG or OpenEXR image (the format is detected from the file's bytes)")]
+    UnsupportedFormat { path: PathBuf },
+    #[error(
+        "{path}: the image is {width} × {height} pixels, more than the limit of {limit} pixels"
+    )]
+    TooLarge {
+        path: PathBuf,
+        width: u32,
+        height: u32,
+        limit: u64,
+    },
+    #[error("{path}: the image has zero width or height")]
+    Empty { path: PathBuf },
+    #[error("{path}: cannot decode: {message}")]
+    Decode { path: PathBuf, message: String },
+    #[error("{path}: pixel ({x}, {y}) holds a value that is not a finite number")]
+    NotFinite { path: PathBuf, x: u32, y: u32 },
+}
+
+/// Reads the PNG or EXR at `path` (format from the file's contents, not its name).
+pub fn read_picture(path: &Path) -> Result<Picture, PictureError> {
+    let bytes = std::fs::read(path).map_err(|source| PictureError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    read_picture_bytes(path, &bytes)
+}
+
+/// Decodes a PNG or EXR held in memory; `path` only names it in errors.
+pub fn read_picture_bytes(path: &Path, bytes: &[u8]) -> Result<Picture, PictureError> {
+    let decoded =
+        panic::catch_unwind(AssertUnwindSafe(|| decode(path, bytes))).map_err(|payload| {
+            PictureError::Decode {
+                path: path.to_owned(),
+                message: format!(
+                    "the decoder failed unexpectedly: {}",
+                    super::panic_message(payload.as_ref())
+                ),
+            }
+        })??;
+    let (image, format) = decoded;
+    let encoding = match format {
+        ImageFormat::OpenExr => Encoding::LinearLight,
+        _ => Encoding::DisplaySrgb,
+    };
+    let bits_per_channel = match &image {
+        DynamicImage::ImageRgb32F(_) | DynamicImage::ImageRgba32F(_) => 32,
+        DynamicImage::ImageLuma16(_)
+        | DynamicImage::ImageLumaA16(_)
+        | DynamicImage::ImageRgb16(_)
+        | DynamicImage::ImageRgba16(_) => 16,
+        _ => 8,
+    };
+    // `to_rgb32f` scales integer codes to [0, 1] without linearising, which is what
+    // `DisplaySrgb` means; float (EXR) samples pass through unchanged.
+    let floats = image.to_rgb32f();
+    let (width, height) = floats.dimensions();
+    let rgb: Vec<[f32; 3]> = floats.pixels().map(|p| p.0).collect();
+    if let Some(i) = rgb.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
+        return Err(PictureError::NotFinite {
+            path: path.to_owned(),
+            x: (i % width as usize) as u32,
+            y: (i / width as usize) as u32,
+        });
+    }
+    Ok(Picture {
+        width,
+        height,
+        encoding,
+        bits_per_channel,
+        rgb,
+    })
+}
+
+fn decode(path: &Path, bytes: &[u8]) -> Result<(DynamicImage, ImageFormat), PictureError> {
+    let failed = |e: image::ImageError| PictureError::Decode {
+        path: path.to_owned(),
+        message: e.to_string(),
+    };
+    let reader = ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|source| PictureError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+    let format = match reader.format() {
+        Some(f @ (ImageFormat::Png | ImageFormat::OpenExr)) => f,
+        _ => {
+            return Err(PictureError::UnsupportedFormat {
+                path: path.to_owned(),
+            });
+        }
+    };
+    let mut reader = reader;
+    let mut limits = Limits::default();
+    // RGBA f32 is the widest layout either format decodes to: 16 bytes per pixel.
+    limits.max_alloc = Some(MAX_PICTURE_PIXELS * 16);
+    reader.limits(limits);
+    let decoder = reader.into_decoder().map_err(failed)?;
+    let (width, height) = decoder.dimensions();
+    if width == 0 || height == 0 {
+        return Err(PictureError::Empty {
+            path: path.to_owned(),
+        });
+    }
+    if u64::from(width) * u64::from(height) > MAX_PICTURE_PIXELS {
+        return Err(PictureError::TooLarge {
+            path: path.to_owned(),
+            width,
+            height,
+            limit: MAX_PICTURE_PIXELS,
+        });
+    }
+    let image = DynamicImage::from_decoder(decoder).map_err(failed)?;
+    Ok((image, format))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use image::{ImageBuffer, Rgb};
+    use std::io::Cursor;
+
+    fn encoded(image: &DynamicImage, format: ImageFormat) -> Vec<u8> {
+        let mut bytes = Vec::new();
+        image
+            .write_to(&mut Cursor::new(&mut bytes), format)
+            .expect("encode test image");
+        bytes
+    }
+
+    #[test]
+    fn eight_bit_png_reads_as_display_codes_over_255() {
+        let img = ImageBuffer::from_fn(2, 1, |x, _| Rgb([if x == 0 { 51u8 } else { 255 }, 0, 0]));
+        let bytes = encoded(&DynamicImage::ImageRgb8(img), ImageFormat::Png);
+        let p = read_picture_bytes(Path::new("a.png"), &bytes).unwrap();
+        assert_eq!((p.width, p.height, p.bits_per_channel), (2, 1, 8));
+        assert_eq!(p.encoding, Encoding::DisplaySrgb);
+        assert_eq!(p.rgb, vec![[0.2, 0.0, 0.0], [1.0, 0.0, 0.0]]);
+    }
+
+    #[test]
+    fn sixteen_bit_png_keeps_its_precision() {
+        let img = ImageBuffer::from_fn(1, 1, |_, _| Rgb([1u16, 32768, 65535]));
+        let bytes = encoded(&DynamicImage::ImageRgb16(img), ImageFormat::Png);
+        let p = read_picture_bytes(Path::new("a.png"), &bytes).unwrap();
+        assert_eq!(p.bits_per_channel, 16);
+        assert!((p.rgb[0][0] - 1.0 / 65535.0).abs() < 1e-9);
+        assert!((p.rgb[0][1] - 32768.0 / 65535.0).abs() < 1e-7);
+    }
+
+    #[test]
+    fn exr_reads_as_linear_light_beyond_one() {
+        let img = ImageBuffer::from_fn(1, 2, |_, y| Rgb([4.5f32, 0.25, y as f32]));
+        let bytes = encoded(&DynamicImage::ImageRgb32F(img), ImageFormat::OpenExr);
+        let p = read_picture_bytes(Path::new("a.exr"), &bytes).unwrap();
+        assert_eq!(p.encoding, Encoding::LinearLight);
+        assert_eq!(p.rgb, vec![[4.5, 0.25, 0.0], [4.5, 0.25, 1.0]]);
+    }
+
+    #[test]
+    fn other_formats_and_garbage_are_errors_naming_the_file() {
+        let img = ImageBuffer::from_fn(1, 1, |_, _| Rgb([0u8; 3]));
+        let jpeg = encoded(&DynamicImage::ImageRgb8(img), ImageFormat::Jpeg);
+        let err = read_picture_bytes(Path::new("photo.jpg"), &jpeg).unwrap_err();
+        assert!(matches!(err, PictureError::UnsupportedFormat { .. }));
+        assert!(err.to_string().starts_with("photo.jpg: "));
+        let mut png = encoded(
+            &DynamicImage::ImageRgb8(ImageBuffer::from_fn(8, 8, |_, _| Rgb([9u8; 3]))),
+            ImageFormat::Png,
+        );
+        png.truncate(png.len() / 2);
+        let err = read_picture_bytes(Path::new("cut.png"), &png).unwrap_err();
+        assert!(err.to_string().starts_with("cut.png: "), "{err}");
+        let err = read_picture(Path::new("/nonexistent/x.png")).unwrap_err();
+        assert!(matches!(err, PictureError::Io { .. }));
+    }
+}
