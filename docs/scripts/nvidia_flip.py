@@ -2,7 +2,7 @@
 """Mean FLIP of the documented pair in tests/fixtures/flip-pair/, by NVIDIA's own
 implementation (the `flip-evaluator` package, FLIP v1.7, C++ core), for tests/diff.rs.
 
-    python3 -m venv /tmp/flip && /tmp/flip/bin/pip install flip-evaluator==1.7
+    python3 -m venv /tmp/flip && /tmp/flip/bin/pip install flip-evaluator==1.7 numpy   # it needs numpy, undeclared
     /tmp/flip/bin/python docs/scripts/nvidia_flip.py tests/fixtures/flip-pair > tests/fixtures/flip-pair/nvidia-flip.json
     /tmp/flip/bin/python docs/scripts/nvidia_flip.py tests/fixtures/flip-pair --check
 

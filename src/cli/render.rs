@@ -1,8 +1,10 @@
 //! `aquatint render SCENE.toml -o OUT.png`.
 
-use aquatint::composite::tone::to_display;
+use aquatint::composite::tone::{to_display, to_display_16bit};
+use aquatint::optics::model::WaterModel;
+use aquatint::optics::sky_light::SkyLightMethod;
 use aquatint::output::exr::write_exr;
-use aquatint::output::png::write_png;
+use aquatint::output::png::{write_png, write_png16};
 use aquatint::render::{RenderSettings, prepare, progress_total, render};
 use aquatint::scene::load_scene;
 use clap::Args;
@@ -37,12 +39,45 @@ pub struct RenderArgs {
     /// Report which terms of the model were skipped for this scene, and why.
     #[arg(long)]
     explain: bool,
+    /// Bits per channel of a PNG output: 8, or 16 for finer steps (golden images, print).
+    #[arg(long, value_enum, default_value = "8")]
+    bits: PngBits,
+    /// Water model, overriding the scene's [water] model: qss-ms, qss or paper.
+    #[arg(long, value_name = "MODEL")]
+    water_model: Option<WaterModel>,
+    /// Sky light inside the water, overriding the scene's [water] sky_light.
+    #[arg(long, value_enum, value_name = "METHOD")]
+    sky_light: Option<SkyLight>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum PngBits {
+    #[value(name = "8")]
+    Eight,
+    #[value(name = "16")]
+    Sixteen,
+}
+
+/// `--sky-light` values, as in the scene file.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum SkyLight {
+    Table,
+    EffectiveSun,
 }
 
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     let format = output_format(&args.output)?;
-    let scene = load_scene(&args.scene)?;
+    let mut scene = load_scene(&args.scene)?;
+    if let Some(model) = args.water_model {
+        scene.water.model = model;
+    }
+    if let Some(method) = args.sky_light {
+        scene.water.sky_light = match method {
+            SkyLight::Table => SkyLightMethod::Table,
+            SkyLight::EffectiveSun => SkyLightMethod::EffectiveSun,
+        };
+    }
     let mut settings = RenderSettings::from_scene(&scene);
     if let Some(w) = args.width {
         settings.width = check_side("--width", w)?;
@@ -97,6 +132,10 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let render_time = render_start.elapsed();
 
     match format {
+        OutputFormat::Png if args.bits == PngBits::Sixteen => write_png16(
+            &args.output,
+            &to_display_16bit(&image, scene.output.exposure_ev100, scene.output.tone_map),
+        )?,
         OutputFormat::Png => write_png(
             &args.output,
             &to_display(&image, scene.output.exposure_ev100, scene.output.tone_map),

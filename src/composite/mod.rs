@@ -32,3 +32,12 @@ pub struct DisplayImage {
     pub height: u32,
     pub rgb8: Vec<u8>,
 }
+
+/// A 16-bit sRGB image, row-major RGB: the same encoding with 257 times finer steps, for
+/// golden images and for printing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DisplayImage16 {
+    pub width: u32,
+    pub height: u32,
+    pub rgb16: Vec<u16>,
+}

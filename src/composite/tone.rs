@@ -5,7 +5,7 @@
 //! Narkowicz's (2015) fit of the ACES RRT+ODT, applied per channel; it rolls off highlights
 //! such as the sky near the sun instead of clipping them.
 
-use super::{DisplayImage, HdrImage};
+use super::{DisplayImage, DisplayImage16, HdrImage};
 use crate::srgb;
 use rayon::prelude::*;
 
@@ -30,27 +30,53 @@ pub fn aces_filmic(x: f32) -> f32 {
     ((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0)
 }
 
-/// Exposes, tone maps and sRGB-encodes an HDR image.
+/// Exposes, tone maps and sRGB-encodes an HDR image to 8 bits.
 pub fn to_display(image: &HdrImage, exposure_ev100: f64, tone_map: ToneMap) -> DisplayImage {
     let scale = exposure_scale(exposure_ev100);
     let rgb8 = image
         .pixels
         .par_iter()
-        .flat_map_iter(|p| {
-            p.map(|v| {
-                let exposed = v * scale;
-                let display = match tone_map {
-                    ToneMap::Clip => exposed,
-                    ToneMap::Filmic => aces_filmic(exposed),
-                };
-                srgb::encode_u8(display)
-            })
-        })
+        .flat_map_iter(|p| p.map(|v| srgb::encode_u8(display_linear(v, scale, tone_map))))
         .collect();
     DisplayImage {
         width: image.width,
         height: image.height,
         rgb8,
+    }
+}
+
+/// As [`to_display`], to 16 bits per channel.
+pub fn to_display_16bit(
+    image: &HdrImage,
+    exposure_ev100: f64,
+    tone_map: ToneMap,
+) -> DisplayImage16 {
+    let scale = exposure_scale(exposure_ev100);
+    let rgb16 = image
+        .pixels
+        .par_iter()
+        .flat_map_iter(|p| {
+            p.map(|v| {
+                let encoded = srgb::encode(display_linear(v, scale, tone_map));
+                (encoded * 65535.0 + 0.5) as u16
+            })
+        })
+        .collect();
+    DisplayImage16 {
+        width: image.width,
+        height: image.height,
+        rgb16,
+    }
+}
+
+/// One channel: exposure, then the tone curve; display-linear, in [0, 1] after `srgb::encode`
+/// clamps it.
+#[inline]
+fn display_linear(radiance: f32, scale: f32, tone_map: ToneMap) -> f32 {
+    let exposed = radiance * scale;
+    match tone_map {
+        ToneMap::Clip => exposed,
+        ToneMap::Filmic => aces_filmic(exposed),
     }
 }
 

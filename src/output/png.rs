@@ -1,7 +1,7 @@
-//! 8-bit sRGB PNG output.
+//! sRGB PNG output, 8 or 16 bits per channel.
 
 use super::{OutputError, write_atomically};
-use crate::composite::DisplayImage;
+use crate::composite::{DisplayImage, DisplayImage16};
 use image::ImageEncoder;
 use std::path::Path;
 
@@ -13,6 +13,21 @@ pub fn write_png(path: &Path, image: &DisplayImage) -> Result<(), OutputError> {
                 image.width,
                 image.height,
                 image::ExtendedColorType::Rgb8,
+            )
+            .map_err(|e| e.to_string())
+    })
+}
+
+/// Writes a 16-bit PNG (the encoder takes native-endian samples and stores them big-endian).
+pub fn write_png16(path: &Path, image: &DisplayImage16) -> Result<(), OutputError> {
+    let bytes: Vec<u8> = image.rgb16.iter().flat_map(|v| v.to_ne_bytes()).collect();
+    write_atomically(path, |w| {
+        image::codecs::png::PngEncoder::new(w)
+            .write_image(
+                &bytes,
+                image.width,
+                image.height,
+                image::ExtendedColorType::Rgb16,
             )
             .map_err(|e| e.to_string())
     })
@@ -48,6 +63,22 @@ mod tests {
         write_png(&target, &good).unwrap();
         let back = image::open(&target).unwrap().to_rgb8();
         assert_eq!(back.as_raw(), &good.rgb8);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn sixteen_bit_samples_read_back_exactly() {
+        let dir = std::env::temp_dir().join(format!("aquatint-png16-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("out16.png");
+        let image = DisplayImage16 {
+            width: 2,
+            height: 1,
+            rgb16: vec![0, 1, 256, 65535, 32768, 4660],
+        };
+        write_png16(&target, &image).unwrap();
+        let back = image::open(&target).unwrap().to_rgb16();
+        assert_eq!(back.as_raw(), &image.rgb16);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
