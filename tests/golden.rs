@@ -21,7 +21,7 @@
 
 use aquatint::composite::{DisplayImage16, tone::to_display_16bit};
 use aquatint::diff::{self, CompareOptions, Comparison, HeatmapScale};
-use aquatint::load::picture::{Encoding, Picture, read_picture};
+use aquatint::load::picture::{Picture, read_picture};
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
 use aquatint::output::png::{write_png, write_png16};
@@ -104,21 +104,6 @@ fn render_display(scene: &Scene) -> DisplayImage16 {
     to_display_16bit(&image, scene.output.exposure_ev100, scene.output.tone_map)
 }
 
-/// The 16-bit image as `read_picture` gives a 16-bit PNG.
-fn picture(display: &DisplayImage16) -> Picture {
-    Picture {
-        width: display.width,
-        height: display.height,
-        encoding: Encoding::DisplaySrgb,
-        bits_per_channel: 16,
-        rgb: display
-            .rgb16
-            .chunks_exact(3)
-            .map(|p| [0, 1, 2].map(|c| f32::from(p[c]) / 65535.0))
-            .collect(),
-    }
-}
-
 /// Two 16-bit codes, with room for the f32 rounding of code/65535.
 const TWO_CODES: f64 = 2.0 / 65535.0 + 1e-7;
 const MAX_PERCENT_OVER_TWO_CODES: f64 = 0.1;
@@ -182,7 +167,7 @@ fn renders_match_their_golden_images() {
                 continue;
             }
         };
-        let c = compare(&reference, &picture(&actual));
+        let c = compare(&reference, &Picture::from(&actual));
         if !within_tolerance(&c) {
             let dir = write_failure_images(case.name, &actual, &c);
             failures.push(format!(
@@ -230,8 +215,11 @@ fn the_tolerance_sees_a_small_change() {
     let mut changed = base.clone();
     changed.water.scattering_per_m.0[1] *= 1.01;
     let (a, b) = (render_display(&base), render_display(&changed));
-    assert!(within_tolerance(&compare(&picture(&a), &picture(&a))));
-    let c = compare(&picture(&a), &picture(&b));
+    assert!(within_tolerance(&compare(
+        &Picture::from(&a),
+        &Picture::from(&a)
+    )));
+    let c = compare(&Picture::from(&a), &Picture::from(&b));
     assert!(
         !within_tolerance(&c),
         "a 1 % change passed: {:.3} % of pixels over two codes, FLIP {:.5}",

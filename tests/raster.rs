@@ -258,3 +258,25 @@ fn sample_offsets_stay_inside_the_pixel() {
         assert!((12..=20).contains(&n), "quadrant ({qx},{qy}) has {n}");
     }
 }
+
+/// Every sample count has its mean offset at the pixel centre, so changing the count never
+/// shifts the image; and no two samples coincide.
+#[test]
+fn sample_offsets_are_centred_and_distinct_for_every_count() {
+    for n in 1..=64u32 {
+        let s = sample_offsets(n);
+        assert_eq!(s.len(), n as usize);
+        let mean = s.iter().copied().sum::<Vec2>() / n as f32;
+        assert!(
+            (mean - Vec2::splat(0.5)).length() < 1e-6,
+            "n = {n}: mean {mean}"
+        );
+        for (i, a) in s.iter().enumerate() {
+            assert!((0.0..1.0).contains(&a.x) && (0.0..1.0).contains(&a.y));
+            assert!(
+                s[..i].iter().all(|b| (*a - *b).length() > 1e-3),
+                "n = {n}: repeat"
+            );
+        }
+    }
+}

@@ -9,6 +9,7 @@
 //! As for textures, the `image` decoders are told the size limit before decoding and run
 //! behind `catch_unwind`, since the crate warns they may panic on hostile input.
 
+use crate::composite::{DisplayImage, DisplayImage16};
 use image::{DynamicImage, ImageDecoder, ImageFormat, ImageReader, Limits};
 use std::panic::{self, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
@@ -31,6 +32,40 @@ pub struct Picture {
     /// Bits per channel in the file (8 or 16 for PNG, 16 or 32 for EXR).
     pub bits_per_channel: u32,
     pub rgb: Vec<[f32; 3]>,
+}
+
+impl From<&DisplayImage> for Picture {
+    /// The picture `read_picture` would give for this image written as an 8-bit PNG.
+    fn from(image: &DisplayImage) -> Picture {
+        Picture {
+            width: image.width,
+            height: image.height,
+            encoding: Encoding::DisplaySrgb,
+            bits_per_channel: 8,
+            rgb: image
+                .rgb8
+                .chunks_exact(3)
+                .map(|p| [p[0], p[1], p[2]].map(|c| f32::from(c) / 255.0))
+                .collect(),
+        }
+    }
+}
+
+impl From<&DisplayImage16> for Picture {
+    /// The picture `read_picture` would give for this image written as a 16-bit PNG.
+    fn from(image: &DisplayImage16) -> Picture {
+        Picture {
+            width: image.width,
+            height: image.height,
+            encoding: Encoding::DisplaySrgb,
+            bits_per_channel: 16,
+            rgb: image
+                .rgb16
+                .chunks_exact(3)
+                .map(|p| [p[0], p[1], p[2]].map(|c| f32::from(c) / 65535.0))
+                .collect(),
+        }
+    }
 }
 
 /// Largest picture read, in pixels: 16384 × 16384 (3 GiB as f32 RGB). Larger images are

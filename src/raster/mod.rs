@@ -171,21 +171,33 @@ fn fixed_offset(offset: Vec2) -> (i64, i64) {
     (to_fixed(offset.x), to_fixed(offset.y))
 }
 
-/// Sample offsets inside the pixel for `n` samples: the centre for one sample, otherwise the
-/// first n points of the R2 low-discrepancy sequence (Roberts 2018), which stratifies well
-/// for any n and is the same on every run.
+/// Sample offsets inside the pixel for `n` samples: the centre for one sample; otherwise
+/// points of the R2 low-discrepancy sequence (Roberts 2018), which stratifies well for any n,
+/// each paired with its point reflection through the pixel centre (and the centre itself
+/// for odd n). The pairing makes the mean offset exactly the centre: a plain prefix of R2 is
+/// not centred (its first two points average (0.38, 0.29)), which shifts the whole image by a
+/// fraction of a pixel that depends on n, so that 2 samples were measured further from a
+/// 64-sample reference than 1 sample. Same on every run.
 pub fn sample_offsets(n: u32) -> Vec<Vec2> {
+    let centre = Vec2::splat(0.5);
     if n <= 1 {
-        return vec![Vec2::splat(0.5)];
+        return vec![centre];
     }
     // The plastic number's powers give the R2 generators.
     let g = 1.324_717_957_244_746_f64;
     let (a1, a2) = (1.0 / g, 1.0 / (g * g));
-    (0..n)
-        .map(|i| {
-            let x = (0.5 + a1 * i as f64).fract();
-            let y = (0.5 + a2 * i as f64).fract();
-            Vec2::new(x as f32, y as f32)
-        })
-        .collect()
+    let mut offsets = Vec::with_capacity(n as usize);
+    if n % 2 == 1 {
+        offsets.push(centre);
+    }
+    // R2 point 0 is the centre itself, so the pairs start at point 1.
+    for i in 1..=(n / 2) {
+        let x = (0.5 + a1 * f64::from(i)).fract();
+        let y = (0.5 + a2 * f64::from(i)).fract();
+        // Reflected through the centre; 1 − x lies in (0, 1] only if x = 0, which the
+        // irrational generators never give.
+        offsets.push(Vec2::new(x as f32, y as f32));
+        offsets.push(Vec2::new((1.0 - x) as f32, (1.0 - y) as f32));
+    }
+    offsets
 }

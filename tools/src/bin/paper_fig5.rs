@@ -10,7 +10,7 @@
 
 use aquatint::composite::{DisplayImage, HdrImage, tone::to_display};
 use aquatint::diff::{CompareOptions, compare};
-use aquatint::load::picture::{Encoding, Picture};
+use aquatint::load::picture::Picture;
 use aquatint::optics::model::WaterModel;
 use aquatint::output::png::write_png;
 use aquatint::raster::{self, gbuffer::SurfaceKind};
@@ -129,20 +129,6 @@ fn share(rgb: [f64; 3], channel: usize) -> f64 {
     rgb[channel] / (rgb[0] + rgb[1] + rgb[2])
 }
 
-fn picture(display: &DisplayImage) -> Picture {
-    Picture {
-        width: display.width,
-        height: display.height,
-        encoding: Encoding::DisplaySrgb,
-        bits_per_channel: 8,
-        rgb: display
-            .rgb8
-            .chunks_exact(3)
-            .map(|p| [0, 1, 2].map(|c| f32::from(p[c]) / 255.0))
-            .collect(),
-    }
-}
-
 fn print_tables(rows: &[Measured]) {
     println!(
         "Water pixels, mean linear radiance (luminance scale, cd m⁻²) per band of image rows \
@@ -176,8 +162,8 @@ fn print_tables(rows: &[Measured]) {
     for pair in rows.chunks_exact(2) {
         let (ours, paper) = (&pair[0], &pair[1]);
         let c = compare(
-            &picture(&ours.display),
-            &picture(&paper.display),
+            &Picture::from(&ours.display),
+            &Picture::from(&paper.display),
             &CompareOptions::default(),
         )
         .expect("same size");
