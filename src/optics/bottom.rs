@@ -52,8 +52,10 @@ pub fn flat_bottom_path(depth_m: f64, mu_view: f64) -> f64 {
     depth_m / mu_view.max(super::qss::MIN_PATH_COSINE)
 }
 
-/// The fraction of a Lambertian bottom's upwelling light that the surface sends back to it
-/// through a layer of QSS optical depth τ′ = c′z_d: ρ(τ′) = ∫₀¹ 2μ R_wa(μ) e^{−2τ′/μ} dμ.
+/// The fraction of a Lambertian bottom's upwelling light that the surface alone sends back to
+/// it through a layer of QSS optical depth τ′ = c′z_d: ρ(τ′) = ∫₀¹ 2μ R_wa(μ) e^{−2τ′/μ} dμ
+/// — the clear-water limit of `bottom_return` (which adds the column's own backscatter) and
+/// the closed form its Monte Carlo is tested against.
 /// Light leaving the bottom at cosine μ is reflected at the surface with the water → air
 /// Fresnel reflectance R_wa(μ) (1 beyond the critical angle) and comes back at the same μ,
 /// so each path is attenuated over 2τ′/μ. ρ(0) = r_i, the diffuse internal reflectance
@@ -83,18 +85,6 @@ pub fn surface_return_fraction(refractive_index: f64, optical_depth: f64) -> f64
     rule.integrate(0.0, critical, path) + rule.integrate(0.0, 1.0, above)
 }
 
-/// The light that bounces between the bottom and the underside of the surface: a bottom of
-/// albedo R_b sees, besides the light from above, what it sent up and the surface returned
-/// (fraction ρ, [`surface_return_fraction`]), and so on: E_b → E_b/(1 − R_b ρ). QSS leaves
-/// this out; the Monte Carlo reference has it (part of the multiple-scattering correction).
-pub fn surface_bottom_interreflection(
-    albedo: f64,
-    refractive_index: f64,
-    optical_depth: f64,
-) -> f64 {
-    1.0 / (1.0 - albedo * surface_return_fraction(refractive_index, optical_depth))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -102,14 +92,10 @@ mod tests {
 
     #[test]
     fn the_surface_returns_the_diffuse_internal_reflectance_at_zero_depth() {
-        // ρ(0) = r_i = 0.4746 for n = 1.333 (physics.md §1.3), and the bounces sum to a
-        // geometric series.
+        // ρ(0) = r_i = 0.4746 for n = 1.333 (physics.md §1.3).
         assert!((surface_return_fraction(1.333, 0.0) - 0.4746).abs() < 5e-5);
         let r_i = crate::optics::fresnel::diffuse_reflectance(1.0 / 1.333);
         assert!((surface_return_fraction(1.333, 0.0) - r_i).abs() < 1e-9);
-        let f = surface_bottom_interreflection(0.3, 1.333, 0.0);
-        assert!((f - 1.0 / (1.0 - 0.3 * surface_return_fraction(1.333, 0.0))).abs() < 1e-14);
-        assert_eq!(surface_bottom_interreflection(0.0, 1.333, 0.0), 1.0);
         assert_eq!(surface_return_fraction(1.333, f64::INFINITY), 0.0);
     }
 

@@ -6,6 +6,7 @@
 //! departs from the printed form; `../shared/physics.md` §0 lists the errata (E1–E8).
 
 pub mod bottom;
+pub mod bottom_return;
 pub mod fresnel;
 pub mod interface;
 pub mod model;

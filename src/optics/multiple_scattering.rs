@@ -15,10 +15,12 @@
 //! the table's range. They are
 //! calibrated for one phase function (the default particle lobe BZ(0.87, 0.45)) and n = 1.333;
 //! for any other water the correction is not applied (and `--explain` says so).
-//! f_ir = 1/(1 − R_b ρ(τ′)) is the light bouncing between the bottom and the underside of the
-//! surface (ρ the fraction the surface returns) (`bottom::surface_bottom_interreflection`), applied analytically with the
-//! scene's albedo; k_bottom, calibrated at albedo 0.1 with f_ir divided out, holds the rest.
-//! Multiple scattering between a bright bottom and turbid water beyond that is not in it.
+//! f_ir = 1/(1 − R_b ρ(X, τ′)) is the light bouncing between the bottom and the water column
+//! and surface above it (ρ the fraction of the bottom's upward flux they return,
+//! `bottom_return`, itself Monte Carlo), applied with the scene's albedo: it is exact for any
+//! albedo in a plane-parallel slab, so k_bottom, calibrated at albedo 0.1 with f_ir divided
+//! out, holds for all albedos. k_bottom is pooled over the azimuth nodes, on which the
+//! bottom's contribution does not depend.
 
 use std::sync::OnceLock;
 
@@ -74,7 +76,7 @@ fn flat_index(i: [usize; 5]) -> usize {
 
 /// Index of the node interval containing `v` and the weight of its upper node (clamped; a
 /// NaN takes the first node).
-fn locate(nodes: &[f64], v: f64) -> (usize, f64) {
+pub(crate) fn locate(nodes: &[f64], v: f64) -> (usize, f64) {
     if v.is_nan() || v <= nodes[0] {
         return (0, 0.0);
     }
@@ -113,7 +115,7 @@ pub fn depth_of_node(s: f64) -> f64 {
 }
 
 /// The depth coordinate s = τ′/(1 + τ′) of an optical depth.
-fn node_of_depth(tau: f64) -> f64 {
+pub(crate) fn node_of_depth(tau: f64) -> f64 {
     if tau.is_infinite() {
         1.0
     } else {

@@ -32,4 +32,6 @@ pub enum ReferenceError {
     FewerPhotonsThanBatches { photons: u64, batches: usize },
     #[error("single-scattering albedo ω0 = {value} must be in [0, 1)")]
     SingleScatteringAlbedo { value: f64 },
+    #[error("the bottom return fraction needs a bottom: the depth must be finite")]
+    NoBottom,
 }

@@ -33,6 +33,7 @@
 //! assert!(r_rs.value > 0.0 && r_rs.std_error < r_rs.value);
 //! ```
 
+mod bottom_return;
 mod direction;
 mod error;
 mod hfunction;
@@ -45,6 +46,7 @@ mod tally;
 mod transport;
 pub mod validation;
 
+pub use bottom_return::bottom_return_fraction;
 pub use error::ReferenceError;
 pub use hfunction::IsotropicHFunction;
 pub use problem::{BeamDirection, MIN_DEEP_ABSORPTION, SlabProblem, Surface, ViewDirection};

@@ -56,7 +56,7 @@ impl SolverSettings {
         Ok(())
     }
 
-    fn photons_in_chunk(&self, chunk: usize) -> u64 {
+    pub(crate) fn photons_in_chunk(&self, chunk: usize) -> u64 {
         let batches = self.batches as u64;
         let base = self.photons / batches;
         base + u64::from((chunk as u64) < self.photons % batches)

@@ -209,6 +209,50 @@ impl<'a> Transport<'a> {
         }
     }
 
+    /// Follows one packet emitted upward by a Lambertian bottom and returns the weight that
+    /// comes back down to the bottom — by scattering in the water or reflection at the
+    /// surface, any number of times — before the walk ends. Its mean over packets is ρ, the
+    /// fraction of the bottom's upward flux the slab returns: every re-emission is Lambertian
+    /// and uniform again, so a bottom of albedo R_b sees its irradiance raised by exactly
+    /// 1/(1 − R_b ρ) (the bottom–surface–column interreflection of the correction).
+    pub fn trace_from_bottom(&self, rng: &mut impl RngExt) -> f64 {
+        let mut depth = self.depth;
+        let mut direction = cosine_weighted_upward(rng.random(), rng.random());
+        let mut weight = 1.0_f64;
+        for _ in 0..MAX_EVENTS_PER_PHOTON {
+            let free_path = self.sample_free_path(rng.random());
+            let (end, distance) = self.flight_end(depth, direction, free_path);
+            match end {
+                FlightEnd::Lost => return 0.0,
+                FlightEnd::Bottom => return weight,
+                FlightEnd::Surface => {
+                    let reflectance = self
+                        .surface_eta
+                        .map_or(0.0, |eta| fresnel::reflectance(direction.z, eta));
+                    weight *= reflectance;
+                    depth = 0.0;
+                    direction.z = -direction.z;
+                }
+                FlightEnd::Collision => {
+                    depth = (depth - distance * direction.z).clamp(0.0, self.depth);
+                    weight *= self.single_scattering_albedo;
+                    let cos_theta = self.sampler.sample(rng.random());
+                    direction = scatter(direction, cos_theta, random_azimuth(rng));
+                }
+            }
+            if weight == 0.0 {
+                return 0.0;
+            }
+            if weight < ROULETTE_THRESHOLD {
+                if rng.random::<f64>() >= ROULETTE_SURVIVAL {
+                    return 0.0;
+                }
+                weight /= ROULETTE_SURVIVAL;
+            }
+        }
+        0.0
+    }
+
     /// Which boundary, if any, a flight of length `free_path` from `depth` reaches first.
     #[inline]
     fn flight_end(&self, depth: f64, direction: DVec3, free_path: f64) -> (FlightEnd, f64) {

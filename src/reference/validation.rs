@@ -240,10 +240,8 @@ pub struct Row {
 }
 
 /// Bound on |model/MC − 1| for a model on a case:
-/// - the multiple-scattering correction within 3 % (the goal it was built for) on the paper's
-///   waters, the turbidity sweep and the sky cases, and within 5 % on the held-out cases
-///   away from its calibration nodes (a bottom of albedo 0.3 in turbid shallow water is the
-///   worst: its k_bottom is calibrated at albedo 0.1; docs/accuracy.md);
+/// - the multiple-scattering correction within 3 % (the goal it was built for) on every group,
+///   the held-out cases away from its calibration nodes included;
 /// - plain QSS within 12 % where physics.md §8 established that bound — X < 0.05 with the
 ///   sun at the zenith, seen at nadir. Elsewhere plain QSS is reported, not bounded: it
 ///   misses 15–25 % already at X ≈ 0.03 for an oblique sun or view;
@@ -253,7 +251,6 @@ pub fn bound(model: &str, case: &Case) -> Option<f64> {
         && case.sun_zenith_deg == 0.0
         && case.view_zenith_deg == 0.0;
     match model {
-        "qss-ms" if case.group == "held-out" => Some(0.05),
         "qss-ms" => Some(0.03),
         "qss" | "qss-effective-sun" if physics_md_regime && case.sky_illuminance_lux == 0.0 => {
             Some(0.12)

@@ -2,6 +2,7 @@
 //! the sun, the sky, the refracted sun and sky light below the surface, the water's optics.
 
 use crate::numeric::quadrature::GaussLegendre;
+use crate::optics::bottom_return::bottom_interreflection;
 use crate::optics::model::WaterModel;
 use crate::optics::multiple_scattering::{
     self, DepthCorrection, MultipleScattering, SourceCorrection,
@@ -23,14 +24,12 @@ pub struct FrameMultipleScattering {
     pub sky_rings: Vec<[SourceCorrection; 3]>,
     /// At the effective sun's μ̄ (azimuth-averaged), per channel.
     pub sky_effective: [SourceCorrection; 3],
-    /// Refractive index, for the bottom–surface interreflection.
-    pub refractive_index: f64,
     /// Everything above reduced for the scene's one depth, when it has one.
     pub at_constant_depth: Option<CorrectionAtDepth>,
 }
 
 /// The frame's correction at its one bottom depth: sun and sky-bottom factors over (μ, cos Δφ),
-/// and the bottom–surface interreflection per channel.
+/// and the bottom's interreflection with the column and the surface per channel.
 #[derive(Clone, Debug)]
 pub struct CorrectionAtDepth {
     pub depth_m: f64,
@@ -56,17 +55,12 @@ impl FrameMultipleScattering {
         let sun: [SourceCorrection; 3] = std::array::from_fn(|c| table.for_source(x.0[c], mu_sun));
         let sky_effective: [SourceCorrection; 3] =
             std::array::from_fn(|c| table.for_diffuse(x.0[c], mean.0[c]));
-        let refractive_index = water.refractive_index();
         let at_constant_depth = constant_depth_m.map(|depth_m| CorrectionAtDepth {
             depth_m,
             sun: std::array::from_fn(|c| sun[c].at_depth(c_prime.0[c] * depth_m)),
             sky: std::array::from_fn(|c| sky_effective[c].at_depth(c_prime.0[c] * depth_m)),
             interreflection: Rgb(std::array::from_fn(|c| {
-                crate::optics::bottom::surface_bottom_interreflection(
-                    bottom_albedo.0[c],
-                    refractive_index,
-                    c_prime.0[c] * depth_m,
-                )
+                bottom_interreflection(bottom_albedo.0[c], x.0[c], c_prime.0[c] * depth_m)
             })),
         });
         FrameMultipleScattering {
@@ -77,7 +71,6 @@ impl FrameMultipleScattering {
                 .map(|mu0| std::array::from_fn(|c| table.for_diffuse(x.0[c], mu0)))
                 .collect(),
             sky_effective,
-            refractive_index,
             at_constant_depth,
             x,
         }

@@ -3,6 +3,7 @@
 //! `paper` model).
 
 use super::frame::FrameLighting;
+use crate::optics::bottom_return::bottom_interreflection;
 use crate::optics::model::WaterModel;
 use crate::optics::multiple_scattering::{Factors, ViewCell};
 use crate::optics::{bottom, fresnel, paper, qss};
@@ -157,11 +158,7 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
                 None => (
                     m.sun[c].factors(tau, mu, cos_dphi),
                     m.sky_effective[c].factors(tau, mu, 0.0).bottom,
-                    bottom::surface_bottom_interreflection(
-                        frame.bottom_albedo.0[c],
-                        m.refractive_index,
-                        tau,
-                    ),
+                    bottom_interreflection(frame.bottom_albedo.0[c], m.x.0[c], tau),
                 ),
             },
         };

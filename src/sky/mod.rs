@@ -2,6 +2,7 @@
 
 pub mod cie;
 pub mod colour;
+pub mod glint;
 pub mod sun;
 
 use crate::radiometry::{Irradiance, Radiance};

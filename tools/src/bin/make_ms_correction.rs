@@ -8,9 +8,11 @@
 //! (μ, cos Δφ):
 //! - k_column = MC(black bottom) / QSS column;
 //! - k_bottom = (MC(albedo 0.1) − MC(black bottom)) / (QSS bottom(albedo 0.1) · f_ir), where
-//!   f_ir = 1/(1 − 0.1 ρ(τ′)) is the analytic bottom–surface interreflection
-//!   (`optics::bottom::surface_bottom_interreflection`), which the renderer applies with the
-//!   scene's own albedo, so that k_bottom holds only what is left.
+//!   f_ir = 1/(1 − 0.1 ρ(X, τ′)) is the bottom's interreflection with the column and the
+//!   surface (`optics::bottom_return`, ρ itself Monte Carlo, from `make_bottom_return`),
+//!   which the renderer applies with the scene's own albedo, so that k_bottom holds only
+//!   what is left. k_bottom does not depend on the sun's azimuth (the bottom is lit uniformly
+//!   and re-emits Lambertian light), so the five azimuth nodes are pooled into one value.
 //!
 //! Units are optical: c′ = a + b_b = 1 m⁻¹, so a = 1 − X, b = X/B and the depth is τ′ = c′z,
 //! written as s = τ′/(1 + τ′). Same seed → same table, on any number of threads.
@@ -27,9 +29,8 @@
 //! applies only that last step to a table written before it (a full run takes about 30
 //! minutes on two cores).
 
-use aquatint::optics::bottom::{
-    attenuated_to_depth, bottom_radiance, surface_bottom_interreflection,
-};
+use aquatint::optics::bottom::{attenuated_to_depth, bottom_radiance};
+use aquatint::optics::bottom_return::bottom_interreflection;
 use aquatint::optics::multiple_scattering::{
     BOTTOM_CALIBRATION_ALBEDO, CALIBRATED_E_B, CALIBRATED_E_F, CALIBRATED_REFRACTIVE_INDEX,
     COS_DPHI_NODES, DEPTH_NODES, MU_NODES, MU0_NODES, X_NODES, depth_of_node,
@@ -59,12 +60,13 @@ fn print_row(r: &Row) {
     );
 }
 
-/// Divides out the analytic interreflection and replaces noisy k_bottom by an extrapolation
-/// along the depth axis from the last two well-measured shallower nodes of the same
-/// (X, μ0′, μ, cos Δφ) (see the module docs). Rows must be in generation order: depth nodes
-/// of one X block ascending.
+/// Pools k_bottom over the azimuth nodes, divides out the interreflection, and replaces noisy
+/// k_bottom by an extrapolation along the depth axis from the last two well-measured
+/// shallower nodes of the same (X, μ0′, μ, cos Δφ) (see the module docs). Rows must be in
+/// generation order: depth nodes of one X block ascending.
 fn regularise_bottom(rows: &mut [Row]) {
     use std::collections::HashMap;
+    pool_bottom_over_azimuth(rows);
     let mut good: HashMap<[u64; 4], Vec<(f64, f64)>> = HashMap::new();
     for r in rows.iter_mut() {
         let [x, s, mu0, mu, c] = r.node;
@@ -75,11 +77,7 @@ fn regularise_bottom(rows: &mut [Row]) {
             good.entry(key).or_default().push((s, 1.0));
             continue;
         }
-        let f_ir = surface_bottom_interreflection(
-            BOTTOM_CALIBRATION_ALBEDO,
-            CALIBRATED_REFRACTIVE_INDEX,
-            depth_of_node(s),
-        );
+        let f_ir = bottom_interreflection(BOTTOM_CALIBRATION_ALBEDO, x, depth_of_node(s));
         if r.k_bottom.1 > 0.0 {
             r.k_bottom = (r.k_bottom.0 / f_ir, r.k_bottom.1 / f_ir);
         }
@@ -90,6 +88,33 @@ fn regularise_bottom(rows: &mut [Row]) {
             history.push((s, k));
         } else if se != 0.0 || s < 1.0 {
             r.k_bottom = (extrapolate(history, s), -1.0);
+        }
+    }
+}
+
+/// The bottom's share of the radiance does not depend on the sun's azimuth: the bottom's
+/// irradiance is uniform over the plane and it re-emits Lambertian light, so what reaches the
+/// view from it depends on μ0′ and μ alone. The five azimuth nodes of each (X, s, μ0′, μ) are
+/// five measurements of one k_bottom; their inverse-variance mean has √5 less noise.
+fn pool_bottom_over_azimuth(rows: &mut [Row]) {
+    use std::collections::HashMap;
+    let mut sums: HashMap<[u64; 4], (f64, f64)> = HashMap::new();
+    let key = |r: &Row| {
+        let [x, s, mu0, mu, _] = r.node;
+        [x.to_bits(), s.to_bits(), mu0.to_bits(), mu.to_bits()]
+    };
+    for r in rows.iter() {
+        let (k, se) = r.k_bottom;
+        if se > 0.0 {
+            let w = 1.0 / (se * se);
+            let entry = sums.entry(key(r)).or_default();
+            entry.0 += w * k;
+            entry.1 += w;
+        }
+    }
+    for r in rows.iter_mut() {
+        if let (Some(&(weighted, total)), true) = (sums.get(&key(r)), r.k_bottom.1 > 0.0) {
+            r.k_bottom = (weighted / total, total.sqrt().recip());
         }
     }
 }
