@@ -208,7 +208,7 @@ fn every_reference_has_a_case() {
 }
 
 /// The tolerance is tight enough to matter: 1 % more scattering in the green channel of the
-/// default scene's water must fail it, while the unchanged render passes against itself.
+/// default scene's water must fail it.
 #[test]
 fn the_tolerance_sees_a_small_change() {
     let base = scene("lake");

@@ -83,10 +83,28 @@ fn compare_and_report(args: &DiffArgs) -> anyhow::Result<bool> {
         pixels_per_degree: args.ppd,
     };
     let comparison = diff::compare(&a, &b, &options)?;
+    if a.bits_per_channel != b.bits_per_channel && !args.json {
+        eprintln!(
+            "note: A has {} bits per channel, B {}: differences below one step of the coarser \
+             one are quantisation",
+            a.bits_per_channel, b.bits_per_channel
+        );
+    }
     if args.metric == Metric::De2000 && comparison.de2000.is_none() {
         anyhow::bail!(
             "--metric de2000: ΔE2000 is defined for display images (PNG); these are linear-light \
              EXRs, use flip, rmse, psnr or max"
+        );
+    }
+    if args.metric == Metric::Psnr
+        && args.fail_above.is_some()
+        && comparison.exact.psnr_db.is_none()
+        && comparison.exact.rmse > 0.0
+    {
+        anyhow::bail!(
+            "--metric psnr: PSNR is undefined, the reference {} has no positive value to be its \
+             peak; use rmse or max",
+            args.reference.display()
         );
     }
     let verdict = verdict(args, &comparison);
@@ -148,8 +166,8 @@ fn metric_value(metric: Metric, c: &Comparison) -> Option<f64> {
 
 struct Verdict {
     pass: bool,
-    /// One line per test applied, saying what was compared with what.
-    reasons: Vec<String>,
+    /// One line per test applied, saying what was compared with what, and whether it passed.
+    reasons: Vec<(bool, String)>,
 }
 
 /// Applies the criteria given; without any, the images must be identical.
@@ -169,26 +187,32 @@ fn verdict(args: &DiffArgs, c: &Comparison) -> Verdict {
             (false, true) => "<=",
             (false, false) => ">",
         };
-        reasons.push(format!("{name} {value:.6} {relation} {limit}"));
+        reasons.push((ok, format!("{name} {value:.6} {relation} {limit}")));
         pass &= ok;
     }
     if let Some(percent) = args.fail_percent {
         let ok = c.exact.percent_over_tolerance <= percent;
-        reasons.push(format!(
-            "{:.4} % of pixels over tolerance {} {} {percent} %",
-            c.exact.percent_over_tolerance,
-            c.exact.pixel_tolerance,
-            if ok { "<=" } else { ">" },
+        reasons.push((
+            ok,
+            format!(
+                "{:.4} % of pixels over tolerance {} {} {percent} %",
+                c.exact.percent_over_tolerance,
+                c.exact.pixel_tolerance,
+                if ok { "<=" } else { ">" },
+            ),
         ));
         pass &= ok;
     }
     if args.fail_above.is_none() && args.fail_percent.is_none() {
         let ok = c.exact.max_abs == 0.0;
-        reasons.push(if ok {
-            "identical (no criterion given: any difference fails)".to_owned()
-        } else {
-            "the images differ (no criterion given: any difference fails)".to_owned()
-        });
+        reasons.push((
+            ok,
+            if ok {
+                "identical (no criterion given: any difference fails)".to_owned()
+            } else {
+                "the images differ (no criterion given: any difference fails)".to_owned()
+            },
+        ));
         pass &= ok;
     }
     Verdict { pass, reasons }
@@ -231,7 +255,8 @@ fn print_text(args: &DiffArgs, c: &Comparison, verdict: &Verdict) {
     if show(Metric::Psnr) {
         match c.exact.psnr_db {
             Some(p) => println!("psnr        {p:.2} dB (peak {})", c.exact.peak),
-            None => println!("psnr        ∞ (identical)"),
+            None if c.exact.rmse == 0.0 => println!("psnr        ∞ (identical)"),
+            None => println!("psnr        undefined (the reference has no positive value)"),
         }
     }
     if show(Metric::Max) {
@@ -261,8 +286,8 @@ fn print_text(args: &DiffArgs, c: &Comparison, verdict: &Verdict) {
         "over tol.   {:.4} % of pixels differ by more than {}",
         c.exact.percent_over_tolerance, c.exact.pixel_tolerance
     );
-    for reason in &verdict.reasons {
-        println!("{}: {reason}", if verdict.pass { "pass" } else { "test" });
+    for (ok, reason) in &verdict.reasons {
+        println!("{}: {reason}", if *ok { "pass" } else { "fail" });
     }
     println!("{}", if verdict.pass { "PASS" } else { "FAIL" });
 }
@@ -287,7 +312,7 @@ fn to_json(args: &DiffArgs, c: &Comparison, verdict: &Verdict) -> serde_json::Va
         },
         "units": {
             "rmse": "image values: encoded [0, 1] for PNG, linear for EXR",
-            "psnr_db": "dB against psnr_peak; null when the images are identical",
+            "psnr_db": "dB against psnr_peak; null when the images are identical, or when an EXR reference has no positive value",
             "flip_mean": "FLIP in [0, 1]",
             "de2000": "CIEDE2000; null for EXR",
             "percent_over_tolerance": "percent of pixels",
@@ -306,7 +331,11 @@ fn to_json(args: &DiffArgs, c: &Comparison, verdict: &Verdict) -> serde_json::Va
             "y": c.exact.worst_pixel.y,
             "max_abs": c.exact.worst_pixel.max_abs,
         },
-        "criteria": verdict.reasons,
+        "criteria": verdict
+            .reasons
+            .iter()
+            .map(|(ok, reason)| json!({"pass": ok, "test": reason}))
+            .collect::<Vec<_>>(),
         "pass": verdict.pass,
     })
 }

@@ -68,6 +68,12 @@ enum SkyLight {
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     let format = output_format(&args.output)?;
+    if matches!(format, OutputFormat::Exr) && args.bits == PngBits::Sixteen {
+        anyhow::bail!(
+            "--bits 16 is for PNG output; {} is an EXR, which is always 32-bit float",
+            args.output.display()
+        );
+    }
     let mut scene = load_scene(&args.scene)?;
     if let Some(model) = args.water_model {
         scene.water.model = model;

@@ -22,14 +22,17 @@ pub struct ExactMetrics {
     /// The peak PSNR is measured against: 1 for display images, the largest channel value
     /// of A for linear light.
     pub peak: f64,
-    /// 20 log10(peak / rmse) in dB; `None` when the images are identical (infinite PSNR).
+    /// 20 log10(peak / rmse) in dB; `None` when the images are identical (infinite PSNR) or
+    /// when a linear-light reference has no positive value (no peak: PSNR is undefined).
     pub psnr_db: Option<f64>,
     /// Largest |B − A| over pixels and channels.
     pub max_abs: f64,
     pub worst_pixel: WorstPixel,
     /// The tolerance `percent_over_tolerance` was counted with.
     pub pixel_tolerance: f64,
-    /// Percentage of pixels in which some channel differs by more than `pixel_tolerance`.
+    /// Percentage of pixels in which some channel differs by more than `pixel_tolerance`
+    /// (for display images with a margin of 10⁻⁶, far below one 16-bit step, so that a
+    /// tolerance of exactly n codes is not decided by the f32 rounding of code/255).
     pub percent_over_tolerance: f64,
     /// Largest channel difference of each pixel, for heat maps.
     pub per_pixel_max_abs: Vec<f32>,
@@ -44,6 +47,10 @@ pub fn exact_metrics(a: &Picture, b: &Picture, pixel_tolerance: f64) -> ExactMet
         max_abs: 0.0,
     };
     let mut over = 0usize;
+    let margin = match a.encoding {
+        Encoding::DisplaySrgb => 1e-6,
+        Encoding::LinearLight => 0.0,
+    };
     let mut per_pixel_max_abs = Vec::with_capacity(a.rgb.len());
     for (i, (pa, pb)) in a.rgb.iter().zip(&b.rgb).enumerate() {
         let mut pixel_max = 0.0f64;
@@ -59,7 +66,7 @@ pub fn exact_metrics(a: &Picture, b: &Picture, pixel_tolerance: f64) -> ExactMet
                 max_abs: pixel_max,
             };
         }
-        if pixel_max > pixel_tolerance {
+        if pixel_max > pixel_tolerance + margin {
             over += 1;
         }
         per_pixel_max_abs.push(pixel_max as f32);
@@ -74,7 +81,7 @@ pub fn exact_metrics(a: &Picture, b: &Picture, pixel_tolerance: f64) -> ExactMet
             .flatten()
             .fold(0.0f64, |m, &v| m.max(f64::from(v))),
     };
-    let psnr_db = (rmse > 0.0).then(|| 20.0 * (peak / rmse).log10());
+    let psnr_db = (rmse > 0.0 && peak > 0.0).then(|| 20.0 * (peak / rmse).log10());
     ExactMetrics {
         rmse,
         peak,
@@ -140,6 +147,34 @@ mod tests {
         assert_eq!((m.worst_pixel.x, m.worst_pixel.y), (5, 3));
         assert!((m.max_abs - 1.0 / 255.0).abs() < 1e-7);
         assert!((m.percent_over_tolerance - 100.0 / 35.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_tolerance_of_exactly_one_code_does_not_count_one_code() {
+        // code/255 in f32 differs from 1/255 by rounding; one code must not be "more than one".
+        for code in [0u8, 17, 100, 128, 254] {
+            let a = picture(vec![[f32::from(code) / 255.0; 3]], 1, Encoding::DisplaySrgb);
+            let b = picture(
+                vec![[f32::from(code + 1) / 255.0; 3]],
+                1,
+                Encoding::DisplaySrgb,
+            );
+            assert_eq!(
+                exact_metrics(&a, &b, 1.0 / 255.0).percent_over_tolerance,
+                0.0
+            );
+            assert_eq!(
+                exact_metrics(&a, &b, 0.5 / 255.0).percent_over_tolerance,
+                100.0
+            );
+        }
+    }
+
+    #[test]
+    fn psnr_of_a_black_linear_reference_is_undefined_not_minus_infinity() {
+        let a = picture(vec![[0.0; 3]], 1, Encoding::LinearLight);
+        let b = picture(vec![[0.5; 3]], 1, Encoding::LinearLight);
+        assert_eq!(exact_metrics(&a, &b, 0.0).psnr_db, None);
     }
 
     #[test]

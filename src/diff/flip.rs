@@ -28,9 +28,12 @@ pub fn flip_map(
             let mut options = HdrOptions::default();
             options.ppd = pixels_per_degree;
             options.return_exposure_map = false;
-            if a.rgb.iter().flatten().all(|&v| v <= 0.0) {
-                // An all-black reference gives NVIDIA's exposure rule nothing to start from
-                // (the reference tool exits); compare at exposure 0 alone instead.
+            // NVIDIA's exposure rule starts from the reference's largest luminance and stops at
+            // its median (floored at f32::EPSILON): a black, or almost black, reference gives a
+            // start beyond the stop, and the reference tool exits. Compare at exposure 0 alone.
+            let luminance = |p: &[f32; 3]| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+            let brightest = a.rgb.iter().map(luminance).fold(0.0f32, f32::max);
+            if brightest <= 16.0 * f32::EPSILON {
                 options.start_exposure = Some(0.0);
                 options.stop_exposure = Some(0.0);
                 options.num_exposures = Some(2);
@@ -41,4 +44,29 @@ pub fn flip_map(
     .map_err(|e| DiffError::Flip(e.to_string()))?;
     let mean = f64::from(map.statistics().mean);
     Ok((map.into_pixels(), mean))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn linear(value: f32) -> Picture {
+        Picture {
+            width: 4,
+            height: 4,
+            encoding: Encoding::LinearLight,
+            bits_per_channel: 32,
+            rgb: vec![[value; 3]; 16],
+        }
+    }
+
+    #[test]
+    fn black_and_nearly_black_references_still_compare() {
+        for dark in [0.0, 1e-9] {
+            let (_, same) = flip_map(&linear(dark), &linear(dark), 67.0).unwrap();
+            assert_eq!(same, 0.0);
+            let (_, differ) = flip_map(&linear(dark), &linear(0.5), 67.0).unwrap();
+            assert!(differ > 0.1, "{dark}: {differ}");
+        }
+    }
 }

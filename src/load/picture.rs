@@ -29,7 +29,8 @@ pub struct Picture {
     pub width: u32,
     pub height: u32,
     pub encoding: Encoding,
-    /// Bits per channel in the file (8 or 16 for PNG, 16 or 32 for EXR).
+    /// Bits per channel of the samples: 8 or 16 for PNG, 32 for EXR (the decoder gives f32
+    /// whatever the file stores).
     pub bits_per_channel: u32,
     pub rgb: Vec<[f32; 3]>,
 }

@@ -7,8 +7,9 @@
 //!
 //! QSS alone knows only the surface's share, `bottom::surface_return_fraction` (no scattering:
 //! ∫ 2μ R_wa(μ) e^{−2τ′/μ} dμ); in turbid water the column's own backscatter returns more
-//! (ρ ≈ 0.36 against 0.004 at X = 0.4, τ′ = 4.6). The table is Monte Carlo
-//! (`reference::bottom_return_fraction`, 2·10⁶ packets per node, σ ≤ 3·10⁻⁴), made by
+//! (at τ′ = 1.2: ρ ≈ 0.36 for X = 0.4 and 0.12 for X = 0.1, against 0.005 from the surface
+//! alone). The table is Monte Carlo (`reference::bottom_return_fraction`, 2·10⁶ packets per
+//! node, σ ≤ 3.3·10⁻⁴), made by
 //! `cargo run --release -p aquatint-tools --bin make_bottom_return`.
 
 use super::multiple_scattering::{DEPTH_NODES, X_NODES, locate, node_of_depth};

@@ -91,8 +91,14 @@ pub(crate) fn locate(nodes: &[f64], v: f64) -> (usize, f64) {
 /// Locates a cosine among cosine nodes by its angle: the azimuthal part of the ratios scales
 /// with sin θ, which varies fastest exactly where the cosine does not (near the vertical), so
 /// interpolation is linear in θ = acos μ rather than in μ. Both node sets are in the same
-/// order (ascending μ, descending θ), so the returned index is the cosine node's.
+/// order (ascending μ, descending θ), so the returned index is the cosine node's. One acos
+/// per call: the nodes' angles are computed once.
 fn locate_cosine(nodes: &[f64], mu: f64) -> (usize, f64) {
+    // μ0′ and μ share one set of node values, so one table of angles serves both axes.
+    const { assert!(MU0_NODES.len() == MU_NODES.len()) };
+    debug_assert!(nodes == MU_NODES && nodes == MU0_NODES);
+    static ANGLES: OnceLock<[f64; MU_NODES.len()]> = OnceLock::new();
+    let angles = ANGLES.get_or_init(|| std::array::from_fn(|k| MU_NODES[k].acos()));
     if mu.is_nan() || mu <= nodes[0] {
         return (0, 0.0);
     }
@@ -101,8 +107,8 @@ fn locate_cosine(nodes: &[f64], mu: f64) -> (usize, f64) {
         return (last - 1, 1.0);
     }
     let i = nodes.partition_point(|&n| n <= mu) - 1;
-    let (lo, hi, at) = (nodes[i].acos(), nodes[i + 1].acos(), mu.acos());
-    (i, (lo - at) / (lo - hi))
+    let (lo, hi) = (angles[i], angles[i + 1]);
+    (i, (lo - mu.acos()) / (lo - hi))
 }
 
 /// The optical depth τ′ of a depth node s = τ′/(1 + τ′) (s = 1 is infinitely deep).
@@ -327,6 +333,13 @@ impl ViewCell {
         let (i, fi) = locate_cosine(MU_NODES, mu);
         let (j, fj) = locate(COS_DPHI_NODES, cos_dphi);
         ViewCell { i, fi, j, fj }
+    }
+
+    /// The same view cosine at another relative azimuth (no second cosine lookup).
+    #[inline]
+    pub fn at_azimuth(self, cos_dphi: f64) -> ViewCell {
+        let (j, fj) = locate(COS_DPHI_NODES, cos_dphi);
+        ViewCell { j, fj, ..self }
     }
 }
 

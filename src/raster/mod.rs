@@ -194,8 +194,8 @@ pub fn sample_offsets(n: u32) -> Vec<Vec2> {
     for i in 1..=(n / 2) {
         let x = (0.5 + a1 * f64::from(i)).fract();
         let y = (0.5 + a2 * f64::from(i)).fract();
-        // Reflected through the centre; 1 − x lies in (0, 1] only if x = 0, which the
-        // irrational generators never give.
+        // Reflected through the centre. 1 − x leaves [0, 1) only for x = 0, which the
+        // irrational generators never give for i ≥ 1.
         offsets.push(Vec2::new(x as f32, y as f32));
         offsets.push(Vec2::new((1.0 - x) as f32, (1.0 - y) as f32));
     }

@@ -26,18 +26,27 @@ pub fn bottom_return_fraction(
     }
     let sampler = PhaseSampler::new(&problem.phase);
     let transport = Transport::new(problem, &sampler);
-    let chunks: Vec<(f64, f64)> = (0..settings.batches)
+    let chunks: Vec<(f64, f64, u64)> = (0..settings.batches)
         .into_par_iter()
         .map(|chunk| {
             let mut rng = chunk_rng(settings.seed, chunk as u64);
             let photons = settings.photons_in_chunk(chunk);
-            let returned: f64 = (0..photons)
-                .map(|_| transport.trace_from_bottom(&mut rng))
-                .sum();
-            (returned, photons as f64)
+            let (mut returned, mut truncated) = (0.0, 0u64);
+            for _ in 0..photons {
+                match transport.trace_from_bottom(&mut rng) {
+                    Some(weight) => returned += weight,
+                    None => truncated += 1,
+                }
+            }
+            (returned, photons as f64, truncated)
         })
         .collect();
-    let (returned, photons): (Vec<f64>, Vec<f64>) = chunks.into_iter().unzip();
+    let truncated: u64 = chunks.iter().map(|c| c.2).sum();
+    if truncated > 0 {
+        // A cut-off walk would bias ρ low; refuse rather than drop it silently.
+        return Err(ReferenceError::TruncatedWalks { count: truncated });
+    }
+    let (returned, photons): (Vec<f64>, Vec<f64>) = chunks.iter().map(|c| (c.0, c.1)).unzip();
     Ok(ratio_estimate(&returned, &photons))
 }
 

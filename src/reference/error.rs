@@ -34,4 +34,6 @@ pub enum ReferenceError {
     SingleScatteringAlbedo { value: f64 },
     #[error("the bottom return fraction needs a bottom: the depth must be finite")]
     NoBottom,
+    #[error("{count} walks reached the event limit: the slab scatters too much to estimate")]
+    TruncatedWalks { count: u64 },
 }

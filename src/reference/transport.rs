@@ -214,8 +214,9 @@ impl<'a> Transport<'a> {
     /// surface, any number of times — before the walk ends. Its mean over packets is ρ, the
     /// fraction of the bottom's upward flux the slab returns: every re-emission is Lambertian
     /// and uniform again, so a bottom of albedo R_b sees its irradiance raised by exactly
-    /// 1/(1 − R_b ρ) (the bottom–surface–column interreflection of the correction).
-    pub fn trace_from_bottom(&self, rng: &mut impl RngExt) -> f64 {
+    /// 1/(1 − R_b ρ) (the bottom–surface–column interreflection of the correction). `None`
+    /// for a walk cut off at `MAX_EVENTS_PER_PHOTON` (the caller counts and reports it).
+    pub fn trace_from_bottom(&self, rng: &mut impl RngExt) -> Option<f64> {
         let mut depth = self.depth;
         let mut direction = cosine_weighted_upward(rng.random(), rng.random());
         let mut weight = 1.0_f64;
@@ -223,8 +224,8 @@ impl<'a> Transport<'a> {
             let free_path = self.sample_free_path(rng.random());
             let (end, distance) = self.flight_end(depth, direction, free_path);
             match end {
-                FlightEnd::Lost => return 0.0,
-                FlightEnd::Bottom => return weight,
+                FlightEnd::Lost => return Some(0.0),
+                FlightEnd::Bottom => return Some(weight),
                 FlightEnd::Surface => {
                     let reflectance = self
                         .surface_eta
@@ -241,16 +242,16 @@ impl<'a> Transport<'a> {
                 }
             }
             if weight == 0.0 {
-                return 0.0;
+                return Some(0.0);
             }
             if weight < ROULETTE_THRESHOLD {
                 if rng.random::<f64>() >= ROULETTE_SURVIVAL {
-                    return 0.0;
+                    return Some(0.0);
                 }
                 weight /= ROULETTE_SURVIVAL;
             }
         }
-        0.0
+        None
     }
 
     /// Which boundary, if any, a flight of length `free_path` from `depth` reaches first.

@@ -134,33 +134,35 @@ fn corrected_terms(frame: &FrameLighting, view: DVec3, normal: DVec3, depth_m: f
             -1.0
         }
     };
-    // Located once for every channel (the correction's view cells, for the frame's depth).
-    let sun_cell = ViewCell::new(mu, cos_dphi);
-    let sky_cell = ViewCell::new(mu, 0.0);
+    // The correction's tables at the frame's depth, with the view located once for every
+    // channel (only for qss-ms: the lookup costs an acos).
+    let at_depth = ms.and_then(|m| {
+        m.at_constant_depth
+            .as_ref()
+            .filter(|d| d.depth_m == depth_m)
+            .map(|d| {
+                let sun_cell = ViewCell::new(mu, cos_dphi);
+                (d, sun_cell, sun_cell.at_azimuth(0.0))
+            })
+    });
     let mut column = Rgb::ZERO;
     let mut from_bottom = Rgb::ZERO;
     for c in 0..3 {
         let tau = c_prime.0[c] * depth_m;
         // The multiple-scattering correction (model qss-ms): factors on the sun's column and
         // bottom terms, on the sky's bottom term, and the bottom–surface interreflection.
-        let (sun_factors, sky_bottom_factor, interreflection) = match ms {
-            None => (Factors::NONE, 1.0, 1.0),
-            Some(m) => match m
-                .at_constant_depth
-                .as_ref()
-                .filter(|d| d.depth_m == depth_m)
-            {
-                Some(d) => (
-                    d.sun[c].factors_in(sun_cell),
-                    d.sky[c].factors_in(sky_cell).bottom,
-                    d.interreflection.0[c],
-                ),
-                None => (
-                    m.sun[c].factors(tau, mu, cos_dphi),
-                    m.sky_effective[c].factors(tau, mu, 0.0).bottom,
-                    bottom_interreflection(frame.bottom_albedo.0[c], m.x.0[c], tau),
-                ),
-            },
+        let (sun_factors, sky_bottom_factor, interreflection) = match (ms, at_depth) {
+            (None, _) => (Factors::NONE, 1.0, 1.0),
+            (Some(_), Some((d, sun_cell, sky_cell))) => (
+                d.sun[c].factors_in(sun_cell),
+                d.sky[c].factors_in(sky_cell).bottom,
+                d.interreflection.0[c],
+            ),
+            (Some(m), None) => (
+                m.sun[c].factors(tau, mu, cos_dphi),
+                m.sky_effective[c].factors(tau, mu, 0.0).bottom,
+                bottom_interreflection(frame.bottom_albedo.0[c], m.x.0[c], tau),
+            ),
         };
         let phase_sun = frame.water.phase(c).value(cos_scatter_sun);
         // The closed forms of `qss::column_radiance` and `bottom::bottom_radiance`, with their

@@ -10,8 +10,8 @@
 //! The bare Cox–Munk glint formula (G = 1) diverges toward the horizon (Zeisse 1995): its
 //! directional albedo exceeds 1 for grazing views. The separable Smith G of the Beckmann
 //! distribution, G1(μ) = 2/(1 + erf(a) + e^{−a²}/(a√π)), a = μ/(σ√(1 − μ²)), keeps it ≤ 1
-//! (hard case #29). The waves stage hands the unresolved part of the slope variance to this
-//! BRDF.
+//! (hard case #29). It is here for the planned waves stage, which will hand it the unresolved
+//! part of the slope variance; nothing renders with it yet.
 
 use crate::optics::fresnel;
 use glam::DVec3;
@@ -198,17 +198,78 @@ mod tests {
         let brdf = GlintBrdf::new(0.003, 1.333).unwrap();
         let a = directional_albedo(&brdf, 1.0, true, true);
         assert!((a - 1.0).abs() < 2e-3, "{a}");
-        // The BRDF itself and the slope-space integrand agree at one pair of directions.
-        let outgoing = DVec3::new(0.3, 0.0, (1.0f64 - 0.09).sqrt());
-        let incoming = DVec3::new(-0.25, 0.1, (1.0f64 - 0.0725).sqrt());
-        let v = brdf.value(incoming, outgoing);
-        let h = (incoming + outgoing).normalize();
-        let expected = fresnel::reflectance(incoming.dot(h), 1.333)
-            * brdf.normal_distribution(h.z)
-            * brdf.smith_masking(incoming.z)
-            * brdf.smith_masking(outgoing.z)
-            / (4.0 * incoming.z * outgoing.z);
-        assert!((v - expected).abs() <= 1e-12 * expected);
+    }
+
+    /// Smith's exact identity for a masking function derived from its distribution:
+    /// ∫ G1(ω_o) ⟨ω_o·h⟩ D(h) dω_h = μ_o for every μ_o — the projected facet area seen from
+    /// ω_o equals the projected macro-surface. Integrated over the hemisphere of normals with
+    /// `normal_distribution` itself (not the slope density), so it checks D's cos⁴ and G1
+    /// against each other.
+    #[test]
+    fn smith_masking_and_the_distribution_satisfy_the_projected_area_identity() {
+        for variance in [0.003, 0.03, 0.1] {
+            let brdf = GlintBrdf::new(variance, 1.333).unwrap();
+            for mu_o in [1.0, 0.7, 0.3, 0.1, 0.02] {
+                let outgoing = DVec3::new((1.0f64 - mu_o * mu_o).sqrt(), 0.0, mu_o);
+                // Normals by tilt β (fine near 0, where D peaks) and azimuth.
+                let (n_beta, n_phi) = (1200, 360);
+                let beta_max = (8.0 * variance.sqrt()).atan().min(PI / 2.0);
+                let (d_beta, d_phi) = (beta_max / n_beta as f64, 2.0 * PI / n_phi as f64);
+                let mut sum = 0.0;
+                for i in 0..n_beta {
+                    let beta = (i as f64 + 0.5) * d_beta;
+                    let (sb, cb) = beta.sin_cos();
+                    for j in 0..n_phi {
+                        let phi = (j as f64 + 0.5) * d_phi;
+                        let h = DVec3::new(sb * phi.cos(), sb * phi.sin(), cb);
+                        let projected = outgoing.dot(h).max(0.0);
+                        sum += projected * brdf.normal_distribution(cb) * sb * d_beta * d_phi;
+                    }
+                }
+                let lhs = brdf.smith_masking(mu_o) * sum;
+                assert!(
+                    (lhs - mu_o).abs() < 2e-3 * mu_o.max(0.05),
+                    "σ² {variance}, μ_o {mu_o}: {lhs}"
+                );
+            }
+        }
+    }
+
+    /// `value()` integrated over incoming directions (a plain hemisphere grid, not slope
+    /// space) gives the same directional albedo as the slope-space integral.
+    #[test]
+    fn the_brdf_integrates_to_the_slope_space_albedo() {
+        let brdf = GlintBrdf::new(0.05, 1.333).unwrap();
+        for mu_o in [0.9, 0.5] {
+            let outgoing = DVec3::new((1.0f64 - mu_o * mu_o).sqrt(), 0.0, mu_o);
+            let (n_theta, n_phi) = (1500, 720);
+            let (d_theta, d_phi) = (PI / 2.0 / n_theta as f64, 2.0 * PI / n_phi as f64);
+            let mut direct = 0.0;
+            for i in 0..n_theta {
+                let theta = (i as f64 + 0.5) * d_theta;
+                let (st, ct) = theta.sin_cos();
+                for j in 0..n_phi {
+                    let phi = (j as f64 + 0.5) * d_phi;
+                    let incoming = DVec3::new(st * phi.cos(), st * phi.sin(), ct);
+                    direct += brdf.value(incoming, outgoing) * ct * st * d_theta * d_phi;
+                }
+            }
+            let slope_space = directional_albedo(&brdf, mu_o, true, false);
+            assert!(
+                (direct / slope_space - 1.0).abs() < 5e-3,
+                "μ_o {mu_o}: {direct} against {slope_space}"
+            );
+        }
+    }
+
+    #[test]
+    fn smith_masking_has_its_known_values() {
+        // a = μ/(σ√(1 − μ²)) = 1: G1 = 2/(1 + erf 1 + e^{−1}/√π) = 0.97548.
+        let brdf = GlintBrdf::new(0.04, 1.333).unwrap();
+        let mu = 0.2 / (1.0f64 + 0.04).sqrt();
+        assert!((brdf.smith_masking(mu) - 0.975_48).abs() < 2e-5);
+        assert_eq!(brdf.smith_masking(1.0), 1.0);
+        assert_eq!(brdf.smith_masking(0.0), 0.0);
     }
 
     #[test]

@@ -7,7 +7,7 @@
 //!
 //!     cargo run --release -p aquatint-tools --bin make_bottom_return > src/optics/data/bottom_return.csv
 //!
-//! (about a minute on two cores). At s = 0 ρ is the closed form of the surface alone; in
+//! (about 1.5 minutes on two cores). At s = 0 ρ is the closed form of the surface alone; in
 //! deep water (s = 1) there is no bottom, and the row repeats the deepest finite node.
 
 use aquatint::optics::bottom::surface_return_fraction;

@@ -12,7 +12,8 @@
 //!   surface (`optics::bottom_return`, ρ itself Monte Carlo, from `make_bottom_return`),
 //!   which the renderer applies with the scene's own albedo, so that k_bottom holds only
 //!   what is left. k_bottom does not depend on the sun's azimuth (the bottom is lit uniformly
-//!   and re-emits Lambertian light), so the five azimuth nodes are pooled into one value.
+//!   and re-emits Lambertian light), so the five azimuth nodes are pooled into one value
+//!   (with the mean of their standard errors: they share photons, so they are correlated).
 //!
 //! Units are optical: c′ = a + b_b = 1 m⁻¹, so a = 1 − X, b = X/B and the depth is τ′ = c′z,
 //! written as s = τ′/(1 + τ′). Same seed → same table, on any number of threads.
@@ -95,10 +96,13 @@ fn regularise_bottom(rows: &mut [Row]) {
 /// The bottom's share of the radiance does not depend on the sun's azimuth: the bottom's
 /// irradiance is uniform over the plane and it re-emits Lambertian light, so what reaches the
 /// view from it depends on μ0′ and μ alone. The five azimuth nodes of each (X, s, μ0′, μ) are
-/// five measurements of one k_bottom; their inverse-variance mean has √5 less noise.
+/// five estimates of one k_bottom, pooled into their inverse-variance mean. They come from the
+/// same photons (one run serves all views), so they are correlated and the pooled value is
+/// given the mean of their standard errors, not the smaller error of independent estimates.
 fn pool_bottom_over_azimuth(rows: &mut [Row]) {
     use std::collections::HashMap;
-    let mut sums: HashMap<[u64; 4], (f64, f64)> = HashMap::new();
+    // Per group: Σ w k, Σ w, Σ se, count.
+    let mut sums: HashMap<[u64; 4], (f64, f64, f64, f64)> = HashMap::new();
     let key = |r: &Row| {
         let [x, s, mu0, mu, _] = r.node;
         [x.to_bits(), s.to_bits(), mu0.to_bits(), mu.to_bits()]
@@ -110,11 +114,14 @@ fn pool_bottom_over_azimuth(rows: &mut [Row]) {
             let entry = sums.entry(key(r)).or_default();
             entry.0 += w * k;
             entry.1 += w;
+            entry.2 += se;
+            entry.3 += 1.0;
         }
     }
     for r in rows.iter_mut() {
-        if let (Some(&(weighted, total)), true) = (sums.get(&key(r)), r.k_bottom.1 > 0.0) {
-            r.k_bottom = (weighted / total, total.sqrt().recip());
+        if let (Some(&(weighted, total, se_sum, n)), true) = (sums.get(&key(r)), r.k_bottom.1 > 0.0)
+        {
+            r.k_bottom = (weighted / total, se_sum / n);
         }
     }
 }
