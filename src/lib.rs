@@ -21,3 +21,4 @@ pub mod scene;
 pub mod shade;
 pub mod sky;
 pub mod srgb;
+pub mod waves;

@@ -94,3 +94,55 @@ fn quiet_prints_nothing_on_success() {
     assert!(result.status.success());
     assert!(result.stderr.is_empty() && result.stdout.is_empty());
 }
+
+#[test]
+fn the_output_format_follows_the_file_name() {
+    let dir = scratch("formats");
+    let scene = dir.join("water.toml");
+    std::fs::write(
+        &scene,
+        "[camera]\nposition_m = [0.0, 0.0, 2.0]\nlook_at_m = [0.0, 50.0, 0.0]\n",
+    )
+    .unwrap();
+    let render = |out: &Path, extra: &[&str]| {
+        aquatint()
+            .arg("render")
+            .arg(&scene)
+            .arg("-o")
+            .arg(out)
+            .args(["--width", "24", "--height", "12", "--quiet"])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    // EXR: linear light, beyond what an 8-bit display value could hold.
+    let exr = dir.join("w.exr");
+    assert!(render(&exr, &[]).status.success());
+    let linear = aquatint::load::picture::read_picture(&exr).unwrap();
+    assert_eq!(
+        linear.encoding,
+        aquatint::load::picture::Encoding::LinearLight
+    );
+    assert!(
+        linear.rgb.iter().flatten().any(|&v| v > 1.0),
+        "cd m⁻² values"
+    );
+    // 16-bit PNG.
+    let png16 = dir.join("w16.png");
+    assert!(render(&png16, &["--bits", "16"]).status.success());
+    assert_eq!(
+        aquatint::load::picture::read_picture(&png16)
+            .unwrap()
+            .bits_per_channel,
+        16
+    );
+    // Refused before any work, with nothing written.
+    for (out, extra) in [
+        (dir.join("w.tif"), vec![]),
+        (dir.join("x.exr"), vec!["--bits", "16"]),
+    ] {
+        let result = render(&out, &extra);
+        assert_eq!(result.status.code(), Some(1));
+        assert!(!out.exists());
+    }
+}
