@@ -3,12 +3,12 @@
 //! deeper water is darker and bluer (b against c); the clear sky makes the water lighter and
 //! bluer (a against c); muddy water is greener (d against a).
 
-use aquatint::composite::HdrImage;
-use aquatint::raster::gbuffer::SurfaceKind;
-use aquatint::raster::{render_gbuffer, sample_offsets};
-use aquatint::render::{RenderSettings, prepare, render};
+use aquatint::render::RenderSettings;
 use aquatint::scene::load_scene;
 use std::path::Path;
+
+mod common;
+use common::render_with_water_mask;
 
 const SETTINGS: RenderSettings = RenderSettings {
     width: 192,
@@ -22,15 +22,7 @@ fn water_bands(name: &str, bands: &[(f32, f32)]) -> Vec<[f64; 3]> {
         .join("scenes")
         .join(format!("{name}.toml"));
     let scene = load_scene(&path).unwrap();
-    let prepared = prepare(&scene, &SETTINGS).unwrap();
-    let image: HdrImage = render(&prepared, &SETTINGS, &|| {});
-    let gbuffer = render_gbuffer(
-        &prepared.geometry,
-        &prepared.camera,
-        sample_offsets(1)[0],
-        Some(&prepared.water),
-        &|| {},
-    );
+    let (image, water) = render_with_water_mask(&scene, &SETTINGS);
     bands
         .iter()
         .map(|&(from, to)| {
@@ -40,7 +32,7 @@ fn water_bands(name: &str, bands: &[(f32, f32)]) -> Vec<[f64; 3]> {
             for y in rows {
                 for x in 0..image.width {
                     let i = (y * image.width + x) as usize;
-                    if gbuffer.samples[i].kind == SurfaceKind::Water {
+                    if water[i] {
                         for (s, &v) in sum.iter_mut().zip(&image.pixels[i]) {
                             *s += f64::from(v);
                         }

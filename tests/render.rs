@@ -7,6 +7,9 @@ use aquatint::render::{RenderSettings, prepare, render};
 use aquatint::scene::{Scene, parse_scene};
 use std::path::{Path, PathBuf};
 
+mod common;
+use common::render_with_water_mask;
+
 fn default_scene_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/lake.toml")
 }
@@ -32,25 +35,6 @@ const SMALL: RenderSettings = RenderSettings {
     samples_per_pixel: 1,
 };
 
-/// The linear image and, per pixel, whether the pixel centre sees water.
-fn render_with_water_mask(scene: &Scene) -> (HdrImage, Vec<bool>) {
-    let prepared = prepare(scene, &SMALL).unwrap();
-    let image = render(&prepared, &SMALL, &|| {});
-    let gbuffer = render_gbuffer(
-        &prepared.geometry,
-        &prepared.camera,
-        sample_offsets(1)[0],
-        Some(&prepared.water),
-        &|| {},
-    );
-    let water = gbuffer
-        .samples
-        .iter()
-        .map(|s| s.kind == SurfaceKind::Water)
-        .collect();
-    (image, water)
-}
-
 fn mean_over(image: &HdrImage, mask: &[bool]) -> [f64; 3] {
     let mut sum = [0.0; 3];
     let mut n = 0usize;
@@ -69,7 +53,7 @@ fn mean_over(image: &HdrImage, mask: &[bool]) -> [f64; 3] {
 #[test]
 fn the_default_scene_shows_blue_water_shore_and_sky() {
     let scene = aquatint::scene::load_scene(&default_scene_path()).unwrap();
-    let (image, water) = render_with_water_mask(&scene);
+    let (image, water) = render_with_water_mask(&scene, &SMALL);
     let water_share = water.iter().filter(|&&w| w).count() as f64 / water.len() as f64;
     assert!(
         (0.2..0.8).contains(&water_share),
@@ -114,7 +98,7 @@ fn deeper_water_is_darker_in_green_and_blue_under_a_cloudy_sky() {
         let line = format!("depth_m = {d}");
         let mut replacements = cloudy.to_vec();
         replacements.push(("depth_m", &line));
-        let (image, water) = render_with_water_mask(&default_scene_with(&replacements));
+        let (image, water) = render_with_water_mask(&default_scene_with(&replacements), &SMALL);
         mean_over(&image, &water)
     };
     let shallow = at_depth("1.0");
@@ -186,8 +170,8 @@ fn a_spectral_render_agrees_with_the_rgb_render_of_rgb_defined_water() {
     let rgb_scene = aquatint::scene::load_scene(&default_scene_path()).unwrap();
     let mut spectral_scene = rgb_scene.clone();
     spectral_scene.output.spectral_bands = 12;
-    let (rgb, water) = render_with_water_mask(&rgb_scene);
-    let (spectral, _) = render_with_water_mask(&spectral_scene);
+    let (rgb, water) = render_with_water_mask(&rgb_scene, &SMALL);
+    let (spectral, _) = render_with_water_mask(&spectral_scene, &SMALL);
     let (rgb_mean, spectral_mean) = (mean_over(&rgb, &water), mean_over(&spectral, &water));
     for c in 0..3 {
         assert!(
