@@ -1,5 +1,6 @@
 //! Mesh loaders: OBJ (+ MTL) and glTF 2.0 (`.gltf`, `.glb`) files into a [`Model`] in site
-//! axes (z up); finished images (PNG, EXR) read back for comparison ([`picture`]); and the
+//! axes (z up); finished images (PNG, EXR) read back for comparison ([`picture`]); site
+//! photographs (JPEG, PNG, TIFF), oriented, with their EXIF camera tags ([`photo`]); and the
 //! survey inputs of the bathymetry: soundings (XYZ/CSV text or a GeoTIFF grid) and
 //! shorelines (CSV rings or GeoJSON), with their own error type [`SurveyLoadError`].
 //!
@@ -16,6 +17,7 @@ mod error;
 pub mod geotiff;
 mod gltf;
 mod obj;
+pub mod photo;
 pub mod picture;
 mod shoreline;
 mod soundings;
