@@ -1,6 +1,9 @@
-//! From linear radiance to display values: exposure, tone map, sRGB encoding. Colour encoding
+//! From linear radiance to display values: exposure, tone map, sRGB encoding; and the photo
+//! montage (coverage masks, compositing over the photo, the exposure match). Colour encoding
 //! happens once, here; everything before is linear light.
 
+pub mod mask;
+pub mod montage;
 pub mod tone;
 
 /// A linear-light RGB image (radiance per pixel, cd m⁻² luminance scale).

@@ -30,6 +30,20 @@ pub fn aces_filmic(x: f32) -> f32 {
     ((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0)
 }
 
+/// The inverse of [`aces_filmic`] on [0, 1): the positive root of
+/// (2.43y − 2.51)x² + (0.59y − 0.03)x + 0.14y = 0. `None` at or beyond the curve's top
+/// (y ≥ 1, which the clamp reaches at a finite x) or for y < 0.
+pub fn aces_filmic_inverse(y: f32) -> Option<f32> {
+    if !(0.0..1.0).contains(&y) {
+        return None;
+    }
+    let y = f64::from(y);
+    let (a, b, c) = (2.43 * y - 2.51, 0.59 * y - 0.03, 0.14 * y);
+    // a < 0 and c ≥ 0: the roots have opposite signs (or one is 0), and this is the other.
+    let x = (-b - (b * b - 4.0 * a * c).sqrt()) / (2.0 * a);
+    Some(x as f32)
+}
+
 /// Exposes, tone maps and sRGB-encodes an HDR image to 8 bits.
 pub fn to_display(image: &HdrImage, exposure_ev100: f64, tone_map: ToneMap) -> DisplayImage {
     let scale = exposure_scale(exposure_ev100);
@@ -72,7 +86,7 @@ pub fn to_display_16bit(
 /// One channel: exposure, then the tone curve; display-linear, in [0, 1] after `srgb::encode`
 /// clamps it.
 #[inline]
-fn display_linear(radiance: f32, scale: f32, tone_map: ToneMap) -> f32 {
+pub fn display_linear(radiance: f32, scale: f32, tone_map: ToneMap) -> f32 {
     let exposed = radiance * scale;
     match tone_map {
         ToneMap::Clip => exposed,
@@ -100,6 +114,21 @@ mod tests {
             previous = y;
         }
         assert_eq!(aces_filmic(0.0), 0.0);
+    }
+
+    #[test]
+    fn the_filmic_inverse_undoes_the_curve() {
+        for i in 0..=1000 {
+            let x = i as f32 * 0.004;
+            let y = aces_filmic(x);
+            if y < 1.0 {
+                let back = aces_filmic_inverse(y).unwrap();
+                assert!((back - x).abs() <= 1e-4 * x.max(1.0), "x {x}: {back}");
+            }
+        }
+        assert_eq!(aces_filmic_inverse(0.0), Some(0.0));
+        assert_eq!(aces_filmic_inverse(1.0), None);
+        assert_eq!(aces_filmic_inverse(-0.1), None);
     }
 
     #[test]

@@ -19,6 +19,7 @@ pub struct SceneFile {
     pub wind: Option<WindTable>,
     #[serde(default)]
     pub mesh: Vec<MeshTable>,
+    pub photo: Option<PhotoTable>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -128,6 +129,7 @@ pub struct MeshTable {
     pub rotation_deg: Option<[f64; 3]>,
     pub scale: Option<Scale>,
     pub albedo: Option<[f64; 3]>,
+    pub role: Option<String>,
 }
 
 /// A uniform scale factor or one per axis.
@@ -136,4 +138,23 @@ pub struct MeshTable {
 pub enum Scale {
     Uniform(f64),
     PerAxis([f64; 3]),
+}
+
+/// `[photo]`: the site photograph a montage is composited over (docs/montage.md).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhotoTable {
+    pub path: String,
+    pub water: Option<RegionTable>,
+    pub foreground: Option<RegionTable>,
+    pub exposure_match: Option<RegionTable>,
+}
+
+/// A region of the photo: polygons in photo pixels, a mask image, or both (their union).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionTable {
+    #[serde(default)]
+    pub polygons: Vec<Vec<[f64; 2]>>,
+    pub mask: Option<String>,
 }

@@ -5,6 +5,7 @@
 pub mod error;
 pub mod file;
 pub mod locate;
+pub mod photo;
 pub mod presets;
 
 use crate::geometry::transform::{Placement, UpAxis};
@@ -19,6 +20,7 @@ use crate::waves::stokes::{StokesWave, StokesWaveSpec};
 pub use error::SceneError;
 use file::{Scale, SceneFile};
 use glam::{DVec3, Vec3};
+pub use photo::{MeshRole, PhotoSpec, RegionSpec};
 pub use presets::PhaseSpec;
 use std::path::{Path, PathBuf};
 
@@ -130,6 +132,9 @@ pub struct MeshSpec {
     pub up_axis: UpAxis,
     pub placement: Placement,
     pub albedo_override: Option<Vec3>,
+    /// In a montage: new construction drawn over the photo, or the existing site (drawn
+    /// only for what it hides and reflects).
+    pub role: MeshRole,
 }
 
 /// How the bottom term finds the distance r from the surface point P to the bottom point Q
@@ -187,6 +192,8 @@ pub struct Scene {
     /// Wind waves from a standard spectrum (`[wind]`).
     pub wind: Option<WindSpec>,
     pub meshes: Vec<MeshSpec>,
+    /// The site photo of a montage (`[photo]`).
+    pub photo: Option<PhotoSpec>,
 }
 
 /// Reads and validates a scene file.
@@ -275,7 +282,7 @@ impl Validator<'_> {
     }
 
     fn scene(&self, file: SceneFile) -> Result<Scene, SceneError> {
-        let output = self.output(file.output.unwrap_or_default())?;
+        let output = self.output(file.output.clone().unwrap_or_default())?;
         let water = self.water(file.water.unwrap_or_default())?;
         let camera = self.camera(&file.camera, water.level_m)?;
         let sun = self.sun(file.sun.unwrap_or_default())?;
@@ -306,6 +313,11 @@ impl Validator<'_> {
             .enumerate()
             .map(|(i, m)| self.mesh(i, m))
             .collect::<Result<_, _>>()?;
+        let photo = file
+            .photo
+            .as_ref()
+            .map(|t| self.photo(t, file.output.as_ref()))
+            .transpose()?;
         Ok(Scene {
             source: self.path.to_owned(),
             output,
@@ -318,6 +330,7 @@ impl Validator<'_> {
             waves,
             wind,
             meshes,
+            photo,
         })
     }
 
@@ -895,6 +908,7 @@ impl Validator<'_> {
                 scale,
             },
             albedo_override,
+            role: self.mesh_role(i, t.role.as_deref())?,
         })
     }
 }
