@@ -10,6 +10,7 @@ pub mod composite;
 pub mod depthmap;
 pub mod diff;
 pub mod geometry;
+pub mod layers;
 pub mod load;
 pub mod map;
 pub mod numeric;

@@ -110,6 +110,9 @@ pub struct PreparedScene {
     pub warnings: Vec<String>,
     /// Per mesh entry of the scene: what its file contained.
     pub mesh_stats: Vec<ModelStats>,
+    /// The triangles (indices into `geometry.triangles`) of the meshes with role
+    /// "proposed": the new construction a montage draws over the photo.
+    pub proposed_triangles: Vec<std::ops::Range<u32>>,
     pub load_time: Duration,
 }
 
@@ -183,6 +186,7 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         .as_deref()
         .map(load_albedo_map)
         .transpose()?;
+    let proposed_triangles = proposed_triangle_ranges(scene, &models);
     let mut geometry = RasterScene::from_models(&models, &camera);
     if let Some(b) = &bathymetry {
         let (positions, triangles) = b.tin.water_surface_mesh(scene.water.level_m);
@@ -242,8 +246,25 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         refractive_index: scene.water.refractive_index,
         warnings,
         mesh_stats: models.iter().map(|m| m.stats).collect(),
+        proposed_triangles,
         load_time: start.elapsed(),
     })
+}
+
+/// The triangle index ranges that `RasterScene::from_models` gives the scene's proposed
+/// meshes (it appends every model's triangles in order; the scene's meshes come first).
+fn proposed_triangle_ranges(scene: &Scene, models: &[Model]) -> Vec<std::ops::Range<u32>> {
+    let mut start = 0u32;
+    let mut ranges = Vec::new();
+    for (spec, model) in scene.meshes.iter().zip(models) {
+        let count: usize = model.meshes.iter().map(|m| m.triangles.len()).sum();
+        let end = start + count as u32;
+        if spec.role == crate::scene::MeshRole::Proposed && end > start {
+            ranges.push(start..end);
+        }
+        start = end;
+    }
+    ranges
 }
 
 /// The frame's lighting: RGB, or the scene's spectral bands.
@@ -417,22 +438,65 @@ pub fn render(
     settings: &RenderSettings,
     progress: &(dyn Fn() + Sync),
 ) -> HdrImage {
+    use rayon::prelude::*;
     let mut image = HdrImage::new(settings.width, settings.height);
+    render_passes(prepared, settings, progress, &mut |pass| {
+        image
+            .pixels
+            .par_iter_mut()
+            .zip(pass.radiance.par_iter())
+            .for_each(|(out, radiance)| {
+                for (o, v) in out.iter_mut().zip(radiance) {
+                    *o += pass.weight * v;
+                }
+            });
+    });
+    image
+}
+
+/// One finished sample pass: its G-buffer and the radiance of each of its samples.
+pub struct Pass<'a> {
+    /// The sample offset inside the pixel, in [0, 1)².
+    pub offset: Vec2,
+    /// The pass's share of the pixel (1 / number of passes).
+    pub weight: f32,
+    pub gbuffer: &'a crate::raster::gbuffer::GBuffer,
+    pub radiance: &'a [[f32; 3]],
+}
+
+/// Runs one G-buffer + shade pass per sample offset and hands each to `each` (in the order
+/// of `raster::sample_offsets`), so that callers can sort samples into layers (montage,
+/// EXR channels) as well as average them.
+pub fn render_passes(
+    prepared: &PreparedScene,
+    settings: &RenderSettings,
+    progress: &(dyn Fn() + Sync),
+    each: &mut dyn FnMut(&Pass),
+) {
     let offsets = raster::sample_offsets(settings.samples_per_pixel);
     let weight = 1.0 / offsets.len() as f32;
     // One set of raster buffers for every pass: no allocation per pass.
     let mut target = RasterTarget::new(settings.width, settings.height);
+    let mut radiance = vec![[0.0f32; 3]; settings.width as usize * settings.height as usize];
     for offset in offsets {
         gbuffer_pass(prepared, settings, offset, &mut target, progress);
+        // Shaded with weight 1 into a cleared buffer: 0 + 1·v is v exactly, so `render`'s
+        // sum of weight · v is bit-identical to shading with the weight directly.
+        radiance.fill([0.0; 3]);
         shade::shade_into(
             &target.gbuffer,
             &prepared.camera,
             offset,
             &prepared.lighting,
             prepared.sun_on_water(),
-            weight,
-            &mut image.pixels,
+            1.0,
+            &mut radiance,
         );
+        each(&Pass {
+            offset,
+            weight,
+            gbuffer: &target.gbuffer,
+            radiance: &radiance,
+        });
     }
-    image
 }

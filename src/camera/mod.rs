@@ -8,6 +8,9 @@
 //! pixel coordinates have their origin at the top-left corner of the image, with pixel (i, j)
 //! covering [i, i+1) × [j, j+1) and its centre at (i + ½, j + ½).
 
+mod report;
+pub use report::CameraReport;
+
 use glam::{DMat3, DVec2, DVec3, Mat3, Vec3};
 
 /// Why a camera could not be built.

@@ -1,9 +1,11 @@
 //! Writers. Every file is written to a temporary name beside the target and renamed into
 //! place, so a failed or interrupted run never leaves a half-written image.
 
+pub mod before_after;
 pub mod exr;
 pub mod geotiff;
 pub mod png;
+pub mod sidecar;
 
 use std::path::{Path, PathBuf};
 

@@ -4,6 +4,7 @@
 
 pub mod error;
 pub mod file;
+pub mod inputs;
 pub mod locate;
 pub mod photo;
 pub mod presets;

@@ -1,0 +1,105 @@
+//! The render's sample passes sorted per pixel into layers: the averaged image (the same
+//! bytes `render::render` gives), the montage layers (the samples that see water and those
+//! that see proposed construction), and the G-buffer channels an EXR carries.
+
+use crate::composite::HdrImage;
+use crate::composite::montage::MontageLayers;
+use crate::output::exr::GBufferChannels;
+use crate::raster::gbuffer::{GSample, SurfaceKind};
+use crate::raster::sample_offsets;
+use crate::render::{Pass, PreparedScene, RenderSettings, render_passes};
+use glam::Vec2;
+use rayon::prelude::*;
+
+/// Everything one render gives.
+pub struct LayeredRender {
+    pub beauty: HdrImage,
+    pub montage: MontageLayers,
+    pub channels: GBufferChannels,
+}
+
+/// One pixel's running sums.
+#[derive(Clone, Copy, Default)]
+struct Accumulator {
+    beauty: [f32; 3],
+    water: [f32; 3],
+    water_cover: f32,
+    model: [f32; 3],
+    model_cover: f32,
+}
+
+/// The index of the pass whose offset is nearest the pixel centre (the centre itself for an
+/// odd number of samples): the G-buffer channels are that pass's, since depth and normals
+/// averaged across a silhouette would describe no surface.
+pub fn channel_pass(samples_per_pixel: u32) -> usize {
+    let offsets = sample_offsets(samples_per_pixel);
+    let centre = Vec2::splat(0.5);
+    (0..offsets.len())
+        .min_by(|&a, &b| {
+            offsets[a]
+                .distance_squared(centre)
+                .total_cmp(&offsets[b].distance_squared(centre))
+        })
+        .unwrap_or(0)
+}
+
+/// Renders `prepared` once and sorts every sample into the layers.
+pub fn render_layers(
+    prepared: &PreparedScene,
+    settings: &RenderSettings,
+    progress: &(dyn Fn() + Sync),
+) -> LayeredRender {
+    let (width, height) = (settings.width, settings.height);
+    let n = width as usize * height as usize;
+    let mut sums = vec![Accumulator::default(); n];
+    let mut channels = GBufferChannels::new(width, height);
+    let chosen = channel_pass(settings.samples_per_pixel);
+    let proposed = &prepared.proposed_triangles;
+    let is_proposed = |g: &GSample| {
+        g.kind == SurfaceKind::Opaque && proposed.iter().any(|r| r.contains(&g.triangle))
+    };
+    let mut index = 0;
+    render_passes(prepared, settings, progress, &mut |pass: &Pass| {
+        let w = pass.weight;
+        sums.par_iter_mut()
+            .zip(pass.gbuffer.samples.par_iter())
+            .zip(pass.radiance.par_iter())
+            .for_each(|((acc, g), radiance)| {
+                for c in 0..3 {
+                    acc.beauty[c] += w * radiance[c];
+                }
+                if g.kind == SurfaceKind::Water {
+                    for c in 0..3 {
+                        acc.water[c] += w * radiance[c];
+                    }
+                    acc.water_cover += w;
+                } else if is_proposed(g) {
+                    for c in 0..3 {
+                        acc.model[c] += w * radiance[c];
+                    }
+                    acc.model_cover += w;
+                }
+            });
+        if index == chosen {
+            channels.fill_from(pass.gbuffer);
+        }
+        index += 1;
+    });
+    for (mask, acc) in channels.water_mask.iter_mut().zip(&sums) {
+        *mask = acc.water_cover;
+    }
+    let mut montage = MontageLayers::new(width, height);
+    montage.water_radiance = sums.iter().map(|a| a.water).collect();
+    montage.water_cover = sums.iter().map(|a| a.water_cover).collect();
+    montage.model_radiance = sums.iter().map(|a| a.model).collect();
+    montage.model_cover = sums.iter().map(|a| a.model_cover).collect();
+    LayeredRender {
+        beauty: HdrImage {
+            width,
+            height,
+            pixels: sums.iter().map(|a| a.beauty).collect(),
+        },
+        montage,
+        channels,
+    }
+}
