@@ -65,18 +65,18 @@ pub fn render_layers(
             .zip(pass.gbuffer.samples.par_iter())
             .zip(pass.radiance.par_iter())
             .for_each(|((acc, g), radiance)| {
-                for c in 0..3 {
-                    acc.beauty[c] += w * radiance[c];
-                }
-                if g.kind == SurfaceKind::Water {
-                    for c in 0..3 {
-                        acc.water[c] += w * radiance[c];
+                // The same `+= w · v` per channel as `render::render`: identical bytes.
+                let add = |sum: &mut [f32; 3]| {
+                    for (s, v) in sum.iter_mut().zip(radiance) {
+                        *s += w * v;
                     }
+                };
+                add(&mut acc.beauty);
+                if g.kind == SurfaceKind::Water {
+                    add(&mut acc.water);
                     acc.water_cover += w;
                 } else if is_proposed(g) {
-                    for c in 0..3 {
-                        acc.model[c] += w * radiance[c];
-                    }
+                    add(&mut acc.model);
                     acc.model_cover += w;
                 }
             });

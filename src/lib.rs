@@ -13,6 +13,7 @@ pub mod geometry;
 pub mod layers;
 pub mod load;
 pub mod map;
+pub mod montage;
 pub mod numeric;
 pub mod optics;
 pub mod output;

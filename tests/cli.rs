@@ -46,8 +46,14 @@ fn render_writes_a_png_of_the_requested_size_and_a_summary() {
     );
     let image = image::open(&out).unwrap();
     assert_eq!((image.width(), image.height()), (96, 54));
-    // Nothing but the PNG: the temporary file was renamed, not left behind.
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+    // Nothing but the PNG and its JSON sidecar: the temporary files were renamed, not left
+    // behind.
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["lake.png", "lake.png.json"]);
 }
 
 #[test]

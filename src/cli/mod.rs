@@ -5,6 +5,7 @@ mod depthmap;
 mod diff;
 mod radiance;
 mod render;
+mod render_outputs;
 mod validate;
 
 use clap::{Parser, Subcommand};

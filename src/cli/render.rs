@@ -1,11 +1,9 @@
 //! `aquatint render SCENE.toml -o OUT.png`.
 
-use aquatint::composite::tone::{to_display, to_display_16bit};
+use super::render_outputs::{FrameFormat, read_scene_photo, render_and_write_frame, write_page};
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
-use aquatint::output::exr::write_exr;
-use aquatint::output::png::{write_png, write_png16};
-use aquatint::render::{RenderSettings, prepare, progress_total, render};
+use aquatint::render::{RenderSettings, prepare, progress_total};
 use aquatint::scene::load_scene;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -17,10 +15,16 @@ use std::time::Instant;
 pub struct RenderArgs {
     /// The scene file (TOML; see docs/scene-format.md).
     scene: PathBuf,
-    /// Where to write the image: `.png` (8-bit sRGB, exposed and tone mapped) or `.exr`
-    /// (linear light in cd m⁻², before exposure and tone mapping).
+    /// Where to write the image: `.png` (sRGB, exposed and tone mapped; the montage over the
+    /// photo when the scene has a [photo]) or `.exr` (linear light in cd m⁻², before
+    /// exposure and tone mapping, with depth, normal and water channels). A JSON sidecar
+    /// (OUT.json appended to the name) is written beside it.
     #[arg(short, long)]
     output: PathBuf,
+    /// Also write a before/after page (HTML, no network) showing the photo and the montage
+    /// with a slider; needs a scene with [photo], a PNG output and a single frame.
+    #[arg(long, value_name = "PAGE.html")]
+    html: Option<PathBuf>,
     /// Image width in pixels (overrides [output] width).
     #[arg(long)]
     width: Option<u32>,
@@ -40,8 +44,9 @@ pub struct RenderArgs {
     #[arg(long)]
     explain: bool,
     /// Bits per channel of a PNG output: 8, or 16 for finer steps (golden images, print).
-    #[arg(long, value_enum, default_value = "8")]
-    bits: PngBits,
+    /// Default 8, or the photo's depth for a montage.
+    #[arg(long, value_enum)]
+    bits: Option<PngBits>,
     /// Water model, overriding the scene's [water] model: qss-ms, qss or paper.
     #[arg(long, value_name = "MODEL")]
     water_model: Option<WaterModel>,
@@ -79,7 +84,7 @@ enum SkyLight {
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     let format = output_format(&args.output)?;
-    if matches!(format, OutputFormat::Exr) && args.bits == PngBits::Sixteen {
+    if matches!(format, OutputFormat::Exr) && args.bits == Some(PngBits::Sixteen) {
         anyhow::bail!(
             "--bits 16 is for PNG output; {} is an EXR, which is always 32-bit float",
             args.output.display()
@@ -101,6 +106,17 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     }
     if let Some(h) = args.height {
         settings.height = check_side("--height", h)?;
+    }
+    // A montage is rendered at the photo's size.
+    let photo = read_scene_photo(&scene, args.width, args.height)?;
+    if let Some(p) = &photo {
+        (settings.width, settings.height) = (p.photo.width, p.photo.height);
+    }
+    if args.html.is_some() {
+        anyhow::ensure!(
+            photo.is_some() && matches!(format, OutputFormat::Png) && args.frames.is_none(),
+            "--html needs a scene with [photo], a .png output and a single frame"
+        );
     }
     if let Some(s) = args.samples {
         anyhow::ensure!(
@@ -145,6 +161,9 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
 
     let prepared = pool.install(|| prepare(&scene, &settings))?;
     if !args.quiet {
+        for warning in photo.iter().flat_map(|p| &p.warnings) {
+            eprintln!("warning: {warning}");
+        }
         for warning in &prepared.warnings {
             eprintln!("warning: {warning}");
         }
@@ -189,17 +208,32 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             },
             ..settings
         };
-        let image = pool.install(|| render(&prepared, &frame_settings, &|| bar.inc(1)));
-        match format {
-            OutputFormat::Png if args.bits == PngBits::Sixteen => write_png16(
+        let frame_format = FrameFormat {
+            exr: matches!(format, OutputFormat::Exr),
+            png_bits: args.bits.map(|b| match b {
+                PngBits::Eight => 8,
+                PngBits::Sixteen => 16,
+            }),
+        };
+        let notes = pool.install(|| {
+            render_and_write_frame(
+                &prepared,
+                &frame_settings,
+                &scene,
+                photo.as_ref(),
+                frame_format,
                 output,
-                &to_display_16bit(&image, scene.output.exposure_ev100, scene.output.tone_map),
-            )?,
-            OutputFormat::Png => write_png(
-                output,
-                &to_display(&image, scene.output.exposure_ev100, scene.output.tone_map),
-            )?,
-            OutputFormat::Exr => write_exr(output, &image)?,
+                &|| bar.inc(1),
+            )
+        })?;
+        if !args.quiet {
+            for note in &notes {
+                // `println` on a hidden bar prints nothing; `suspend` prints either way.
+                bar.suspend(|| eprintln!("{}: {note}", output.display()));
+            }
+        }
+        if let (Some(page), Some(p)) = (&args.html, &photo) {
+            write_page(page, output, p, &notes)?;
         }
         if frames.is_some() && !args.quiet {
             bar.println(format!(

@@ -226,7 +226,7 @@ pub fn fit_exposure(
                 )
             })?,
     };
-    if !(exposed > 0.0) {
+    if exposed.is_nan() || exposed <= 0.0 {
         return Err("the photo is black there: nothing to match".to_owned());
     }
     let scale = exposed / render_median_y;

@@ -54,6 +54,10 @@ pub struct PhotoSpec {
 /// small enough that a typo cannot make the mask rasteriser crawl.
 const MAX_REGION_VERTICES: usize = 1_000_000;
 
+/// Largest |u| or |v| of a polygon vertex: parts outside the photo are clipped, but the
+/// rasteriser works in f32, so vertices stay where f32 keeps a hundredth of a pixel.
+const MAX_COORDINATE_PX: f64 = 100_000.0;
+
 impl Validator<'_> {
     pub(super) fn photo(
         &self,
@@ -94,13 +98,17 @@ impl Validator<'_> {
                     ),
                 ));
             }
-            if let Some(j) = ring
-                .iter()
-                .position(|p| !p[0].is_finite() || !p[1].is_finite())
-            {
+            let outside = |p: &[f64; 2]| {
+                !(p[0].abs() <= MAX_COORDINATE_PX && p[1].abs() <= MAX_COORDINATE_PX)
+            };
+            if let Some(j) = ring.iter().position(outside) {
                 return Err(self.error(
                     at("polygons"),
-                    format!("ring {i}, vertex {j}: coordinates must be finite numbers"),
+                    format!(
+                        "ring {i}, vertex {j}: coordinates must be finite numbers within \
+                         ±{MAX_COORDINATE_PX} pixels, got {:?}",
+                        ring[j]
+                    ),
                 ));
             }
             vertices += ring.len();
@@ -203,6 +211,12 @@ mod tests {
         assert_eq!(err.field.as_deref(), Some("photo.water.polygons"));
         assert_eq!(err.line, Some(7));
         assert!(err.message.contains("ring 0 has 2 vertices"), "{err}");
+        let err = parse(
+            &dir,
+            "[photo]\npath = \"site.jpg\"\n[photo.water]\npolygons = [[[0, 0], [1e9, 0], [1, 1]]]\n",
+        )
+        .unwrap_err();
+        assert!(err.message.contains("vertex 1"), "{err}");
         let err = parse(&dir, "[photo]\npath = \"site.jpg\"\n[photo.foreground]\n").unwrap_err();
         assert_eq!(err.field.as_deref(), Some("photo.foreground.polygons"));
         let err = parse(&dir, "[photo]\npath = \"missing.jpg\"\n").unwrap_err();
