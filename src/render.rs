@@ -10,8 +10,10 @@ use crate::load::albedo_map::{AlbedoMap, load_albedo_map};
 use crate::load::{
     LoadError, LoadOptions, SurveyLoadError, load_model, load_shoreline, load_soundings,
 };
+use crate::raster::gbuffer::GBuffer;
 use crate::raster::{self, RasterScene, RasterTarget, WaterPlane};
 use crate::scene::{BathymetrySpec, BottomPath, Scene};
+use crate::shade::wave_jets::PixelWaveJets;
 use crate::shade::{self, FrameLighting, Lighting, SpectralLighting, SunOnWater};
 use crate::sky::glint::cox_munk_slope_variance;
 use crate::waves::filter_bank::FilterBank;
@@ -106,6 +108,8 @@ pub struct PreparedScene {
     /// The whole surface's mean-square slope from the wind (Cox–Munk), when there is wind.
     pub wind_slope_variance: Option<f64>,
     pub refractive_index: f64,
+    /// The water surface's level in the site frame [m].
+    pub water_level_m: f64,
     /// Loader and builder warnings, each naming its file.
     pub warnings: Vec<String>,
     /// Per mesh entry of the scene: what its file contained.
@@ -240,6 +244,7 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         wave_depth_m,
         wind_slope_variance,
         refractive_index: scene.water.refractive_index,
+        water_level_m: scene.water.level_m,
         warnings,
         mesh_stats: models.iter().map(|m| m.stats).collect(),
         load_time: start.elapsed(),
@@ -370,6 +375,17 @@ pub fn gbuffer_pass(
     target: &mut RasterTarget,
     progress: &(dyn Fn() + Sync),
 ) {
+    scan_convert(prepared, offset, target, progress);
+    resolve_water(prepared, settings, None, target);
+}
+
+/// Scan conversion of the geometry and the water for one sample offset.
+fn scan_convert(
+    prepared: &PreparedScene,
+    offset: Vec2,
+    target: &mut RasterTarget,
+    progress: &(dyn Fn() + Sync),
+) {
     raster::render_gbuffer_into(
         &prepared.geometry,
         &prepared.camera,
@@ -378,6 +394,16 @@ pub fn gbuffer_pass(
         target,
         progress,
     );
+}
+
+/// The water samples' bumped normals (from the frame's per-pixel `wave_jets` when given,
+/// else summed per sample) and their bottom points along the refracted rays.
+fn resolve_water(
+    prepared: &PreparedScene,
+    settings: &RenderSettings,
+    wave_jets: Option<&PixelWaveJets>,
+    target: &mut RasterTarget,
+) {
     shade::wave_normals::bump_water_normals(
         &mut target.gbuffer,
         &prepared.camera,
@@ -385,6 +411,7 @@ pub fn gbuffer_pass(
         &prepared.wind_bank,
         prepared.wind_slope_variance,
         settings.time_s,
+        wave_jets,
     );
     let bottom = prepared.bathymetry.as_ref().and_then(|b| b.bottom.as_ref());
     let first_hit = |origin: DVec3, direction: DVec3| {
@@ -422,8 +449,16 @@ pub fn render(
     let weight = 1.0 / offsets.len() as f32;
     // One set of raster buffers for every pass: no allocation per pass.
     let mut target = RasterTarget::new(settings.width, settings.height);
+    // With several samples per pixel, the waves are summed once per pixel, where the first
+    // pass sees water, and extrapolated to the pixel's samples (`shade::wave_jets`).
+    let use_jets = offsets.len() > 1 && prepared.sun_on_water() == SunOnWater::Glint;
+    let mut wave_jets = None;
     for offset in offsets {
-        gbuffer_pass(prepared, settings, offset, &mut target, progress);
+        scan_convert(prepared, offset, &mut target, progress);
+        if use_jets && wave_jets.is_none() {
+            wave_jets = Some(self::wave_jets(prepared, settings, &target.gbuffer));
+        }
+        resolve_water(prepared, settings, wave_jets.as_ref(), &mut target);
         shade::shade_into(
             &target.gbuffer,
             &prepared.camera,
@@ -435,4 +470,21 @@ pub fn render(
         );
     }
     image
+}
+
+/// The frame's per-pixel wave jets, for the pixels whose sample in `gbuffer` is water.
+pub fn wave_jets(
+    prepared: &PreparedScene,
+    settings: &RenderSettings,
+    gbuffer: &GBuffer,
+) -> PixelWaveJets {
+    PixelWaveJets::compute(
+        gbuffer,
+        &prepared.camera,
+        prepared.water_level_m,
+        &prepared.explicit_bank,
+        &prepared.wind_bank,
+        prepared.wind_slope_variance,
+        settings.time_s,
+    )
 }

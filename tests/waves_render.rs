@@ -48,15 +48,21 @@ fn mean_radiance(image: &HdrImage) -> [f64; 3] {
 }
 
 /// The sun's part of the image: the render with the sun minus the render without it.
-fn glitter_energy(width: u32, height: u32) -> f64 {
+fn glitter_energy(width: u32, height: u32, samples: u32) -> f64 {
     let with_sun = mean_radiance(&rendered(
         &glitter_scene("", 100_000.0),
         width,
         height,
-        1,
+        samples,
         0.0,
     ));
-    let without = mean_radiance(&rendered(&glitter_scene("", 0.0), width, height, 1, 0.0));
+    let without = mean_radiance(&rendered(
+        &glitter_scene("", 0.0),
+        width,
+        height,
+        samples,
+        0.0,
+    ));
     (0..3).map(|c| with_sun[c] - without[c]).sum()
 }
 
@@ -65,10 +71,10 @@ fn the_glitter_keeps_its_energy_across_resolutions() {
     // Averaging an image down to 320 × 180 keeps its mean, so the energies compare by their
     // means. Each halving of the pixel footprint moves waves from the glint lobe to the
     // bumped normal; the total slope variance is kept, so the reflected sun's energy is too.
-    let small = glitter_energy(320, 180);
+    let small = glitter_energy(320, 180, 1);
     assert!(small > 0.0);
     for (w, h) in [(640, 360), (1280, 720)] {
-        let e = glitter_energy(w, h);
+        let e = glitter_energy(w, h, 1);
         assert!(
             // The bound. Measured −0.5 % at 640 × 360 and −1.7 % at 1280 × 720 (with
             // the footprint ramp at 4L–8L; 0.3 % with the first ramp at 2L–4L). Without the
@@ -81,13 +87,31 @@ fn the_glitter_keeps_its_energy_across_resolutions() {
 }
 
 #[test]
+fn the_glitter_keeps_its_energy_across_sample_counts() {
+    // With several samples per pixel the slope is summed once per pixel and extrapolated
+    // to the samples (shade::wave_jets); the unresolved variance is the pixel's. The sun's
+    // energy must not move with the sample count either. Measured +0.87 % at 4 and
+    // +0.76 % at 16 samples per pixel against 1.
+    let one = glitter_energy(320, 180, 1);
+    for samples in [4, 16] {
+        let e = glitter_energy(320, 180, samples);
+        eprintln!("{samples} spp: {:+.3} %", 100.0 * (e / one - 1.0));
+        assert!(
+            (e / one - 1.0).abs() < 0.02,
+            "{samples} spp: glitter energy {e} against {one} at 1 spp"
+        );
+    }
+}
+
+#[test]
 fn the_far_filtered_water_needs_one_sample_per_pixel() {
     // A telephoto view of water 95–230 m away at 1–2.4° below the horizon, across a fully
     // developed 6 m/s sea whose longest waves (30–100 m) are only partly resolved by
     // footprints of 20–70 m. Every wave shorter than four footprints is in the glint lobe;
     // a wave on the normal changes its phase by at most π/2 across a pixel (π/4 once fully
     // resolved), so a single sample per pixel stays near the pixel's mean. What remains is
-    // the partly resolved band: measured 2.1 % rms against 64 samples (7.6 % when the
+    // the partly resolved band: measured 1.5 % rms against 64 samples (2.1 % when every
+    // sample summed the waves at its own footprint, before shade::wave_jets; 7.6 % when the
     // filter kept waves from two footprints, see waves::footprint). The bound leaves a
     // margin of half the measured value for other seeds and platforms' last bits.
     let scene = parse_scene(

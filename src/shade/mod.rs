@@ -6,6 +6,7 @@ pub mod frame;
 pub mod spectral;
 pub mod surface;
 pub mod water;
+pub mod wave_jets;
 pub mod wave_normals;
 
 use crate::camera::PinholeCamera;

@@ -11,9 +11,11 @@
 //! 2010). The footprint is computed from the camera in closed form, which for a plane is what
 //! G-buffer position derivatives between neighbouring pixels would give.
 
+use super::wave_jets::{PixelWaveJets, SampleSlope};
 use crate::camera::PinholeCamera;
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
 use crate::waves::filter_bank::FilterBank;
+use crate::waves::footprint::FilteredSlope;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
@@ -39,6 +41,9 @@ pub fn footprint_m(position: DVec3, focal_px: f64) -> f64 {
 /// the wind components' own unresolved part (at light wind they alone can exceed Cox–Munk's
 /// total, docs/waves.md). The explicit waves (a swell) are not part of Cox–Munk's fit: their
 /// unresolved part is added on top.
+///
+/// With `jets`, a sample whose pixel has one takes its slope from the pixel's expansion
+/// (`wave_jets`); the others sum the components at their own footprint.
 pub fn bump_water_normals(
     gbuffer: &mut GBuffer,
     camera: &PinholeCamera,
@@ -46,38 +51,66 @@ pub fn bump_water_normals(
     wind: &FilterBank,
     wind_slope_variance: Option<f64>,
     time_s: f64,
+    jets: Option<&PixelWaveJets>,
 ) {
     if explicit.is_empty() && wind.is_empty() && wind_slope_variance.is_none() {
         return;
     }
     let camera_site = camera.position_site();
     let focal_px = camera.focal_px();
-    gbuffer.samples.par_iter_mut().for_each(|g| {
-        if g.kind != SurfaceKind::Water {
-            return;
-        }
-        let position = g.position.as_dvec3();
-        let site = camera_site + position;
-        let footprint = footprint_m(position, focal_px);
-        let plan = DVec2::new(site.x, site.y);
-        let swell = explicit.filtered_slope(footprint, plan, time_s);
-        let sea = wind.filtered_slope(footprint, plan, time_s);
-        let slope = swell.gradient + sea.gradient;
-        let mut normal = DVec3::new(-slope.x, -slope.y, 1.0).normalize();
-        // A resolved facet turned away from the camera cannot be seen from it (the wave in
-        // front hides it): keep the normal just facing the camera, tilted no further.
-        let to_camera = -position.normalize();
-        let facing = normal.dot(to_camera);
-        if facing < 1e-3 {
-            let vertical_facing = to_camera.z.max(1e-6);
-            let t = ((1e-3 - facing) / (vertical_facing - facing)).clamp(0.0, 1.0);
-            normal = normal.lerp(DVec3::Z, t).normalize();
-        }
-        g.normal = normal.as_vec3();
-        let wind_unresolved = match wind_slope_variance {
-            Some(total) => (total - sea.variances.resolved).max(sea.variances.unresolved),
-            None => sea.variances.unresolved,
-        };
-        g.slope_variance = (swell.variances.unresolved + wind_unresolved) as f32;
-    });
+    gbuffer
+        .samples
+        .par_iter_mut()
+        .enumerate()
+        .for_each(|(index, g)| {
+            if g.kind != SurfaceKind::Water {
+                return;
+            }
+            let position = g.position.as_dvec3();
+            let from_jet = jets.and_then(|j| j.slope_at(index, g.position.truncate()));
+            let slope = from_jet.unwrap_or_else(|| {
+                let footprint = footprint_m(position, focal_px);
+                let site = camera_site + position;
+                let plan = DVec2::new(site.x, site.y);
+                let swell = explicit.filtered_slope(footprint, plan, time_s);
+                let sea = wind.filtered_slope(footprint, plan, time_s);
+                SampleSlope {
+                    gradient: swell.gradient + sea.gradient,
+                    slope_variance: unresolved_slope_variance(&swell, &sea, wind_slope_variance),
+                }
+            });
+            g.normal = bumped_normal(slope.gradient, position).as_vec3();
+            g.slope_variance = slope.slope_variance as f32;
+        });
+}
+
+/// The slope variance the glint lobe gets: the explicit waves' unresolved part, plus the
+/// wind's: what the pixel does not resolve of Cox–Munk's total, but never less than the
+/// wind components' own unresolved part (see `bump_water_normals`).
+pub fn unresolved_slope_variance(
+    swell: &FilteredSlope,
+    sea: &FilteredSlope,
+    wind_slope_variance: Option<f64>,
+) -> f64 {
+    let wind_unresolved = match wind_slope_variance {
+        Some(total) => (total - sea.variances.resolved).max(sea.variances.unresolved),
+        None => sea.variances.unresolved,
+    };
+    swell.variances.unresolved + wind_unresolved
+}
+
+/// The unit normal of the water tilted by `slope`, seen from the camera at the origin from
+/// the sample at `position`.
+fn bumped_normal(slope: DVec2, position: DVec3) -> DVec3 {
+    let normal = DVec3::new(-slope.x, -slope.y, 1.0).normalize();
+    // A resolved facet turned away from the camera cannot be seen from it (the wave in
+    // front hides it): keep the normal just facing the camera, tilted no further.
+    let to_camera = -position.normalize();
+    let facing = normal.dot(to_camera);
+    if facing >= 1e-3 {
+        return normal;
+    }
+    let vertical_facing = to_camera.z.max(1e-6);
+    let t = ((1e-3 - facing) / (vertical_facing - facing)).clamp(0.0, 1.0);
+    normal.lerp(DVec3::Z, t).normalize()
 }

@@ -94,15 +94,37 @@ impl FilterBank {
     /// `footprint::filtered_slope` of the same components (to rounding: the sum runs in
     /// another order, and sin/cos are the fast ones).
     pub fn filtered_slope(&self, footprint_m: f64, position: DVec2, time_s: f64) -> FilteredSlope {
+        let (slope, _) = self.filtered_sum::<false>(footprint_m, position, time_s);
+        slope
+    }
+
+    /// The filtered slope and its derivative in space at the same footprint: the jet from
+    /// which `shade::wave_jets` extrapolates the slope to the samples of one pixel.
+    pub fn filtered_jet(&self, footprint_m: f64, position: DVec2, time_s: f64) -> FilteredJet {
+        let (slope, hessian) = self.filtered_sum::<true>(footprint_m, position, time_s);
+        FilteredJet { slope, hessian }
+    }
+
+    /// The one lane loop behind both: with `CURVATURE`, also Σ w ∇∇η_n, where harmonic n's
+    /// height a_n cos nθ has the Hessian −n² a_n cos(nθ) k kᵀ.
+    #[inline(always)]
+    fn filtered_sum<const CURVATURE: bool>(
+        &self,
+        footprint_m: f64,
+        position: DVec2,
+        time_s: f64,
+    ) -> (FilteredSlope, SymmetricHessian) {
         let mut gradient = DVec2::ZERO;
+        let mut hessian = SymmetricHessian::default();
         let mut variances = SlopeVariances::default();
         let point_sample = footprint_m <= 0.0;
         if !(footprint_m.is_finite() || point_sample) {
             variances.unresolved = self.unresolved_from[0];
-            return FilteredSlope {
+            let slope = FilteredSlope {
                 gradient,
                 variances,
             };
+            return (slope, hessian);
         }
         let inverse_footprint = if point_sample { 0.0 } else { 1.0 / footprint_m };
         for (i, lane) in self.lanes.iter().enumerate() {
@@ -113,6 +135,7 @@ impl FilterBank {
                 break;
             }
             let mut along = [0.0; LANES];
+            let mut curvature = [0.0; LANES];
             let mut resolved = [0.0; LANES];
             let mut unresolved = [0.0; LANES];
             for j in 0..LANES {
@@ -121,29 +144,63 @@ impl FilterBank {
                     + lane.phase_rad[j];
                 let (sin, cos) = sin_cos_lane(theta);
                 let sines = [sin, 2.0 * sin * cos, sin * (3.0 - 4.0 * sin * sin)];
-                for (n, sine) in sines.iter().enumerate().take(lane.harmonics) {
+                let cosines = [cos, 1.0 - 2.0 * sin * sin, cos * (1.0 - 4.0 * sin * sin)];
+                for n in 0..lane.harmonics {
                     let w = if point_sample {
                         1.0
                     } else {
                         smooth_ramp(lane.wavelengths_m[n][j] * inverse_footprint)
                     };
                     let variance = lane.variances[n][j];
-                    along[j] += w * lane.slope_factors[n][j] * sine;
+                    along[j] += w * lane.slope_factors[n][j] * sines[n];
+                    if CURVATURE {
+                        // −n² a_n = n · (−n a_n).
+                        curvature[j] += w * (n + 1) as f64 * lane.slope_factors[n][j] * cosines[n];
+                    }
                     resolved[j] += w * w * variance;
                     unresolved[j] += (1.0 - w * w) * variance;
                 }
             }
             for j in 0..LANES {
                 gradient += DVec2::new(lane.kx[j], lane.ky[j]) * along[j];
+                if CURVATURE {
+                    hessian.xx += lane.kx[j] * lane.kx[j] * curvature[j];
+                    hessian.xy += lane.kx[j] * lane.ky[j] * curvature[j];
+                    hessian.yy += lane.ky[j] * lane.ky[j] * curvature[j];
+                }
                 variances.resolved += resolved[j];
                 variances.unresolved += unresolved[j];
             }
         }
-        FilteredSlope {
+        let slope = FilteredSlope {
             gradient,
             variances,
-        }
+        };
+        (slope, hessian)
     }
+}
+
+/// The symmetric matrix of second derivatives of the filtered height [m⁻¹]: the gradient of
+/// the filtered slope.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SymmetricHessian {
+    pub xx: f64,
+    pub xy: f64,
+    pub yy: f64,
+}
+
+impl SymmetricHessian {
+    /// The change of the slope over the step `d`.
+    pub fn times(&self, d: DVec2) -> DVec2 {
+        DVec2::new(self.xx * d.x + self.xy * d.y, self.xy * d.x + self.yy * d.y)
+    }
+}
+
+/// The filtered slope at a point and its Hessian, both at one footprint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilteredJet {
+    pub slope: FilteredSlope,
+    pub hessian: SymmetricHessian,
 }
 
 /// (sin θ, cos θ): reduction by quarter turns in f64 (π/2 in two parts; the product with
@@ -245,5 +302,128 @@ mod tests {
                 ));
             }
         }
+    }
+
+    #[test]
+    fn the_jet_is_the_slope_and_the_derivative_of_the_slope_at_fixed_footprint() {
+        let mut waves = wind_waves(
+            &WindSpec {
+                speed_m_s: 6.0,
+                direction_deg: 120.0,
+                seed: 9,
+                spectrum: SpectrumKind::Jonswap { gamma: 3.3 },
+                fetch_m: Some(20_000.0),
+                components: 16,
+            },
+            f64::INFINITY,
+        )
+        .unwrap()
+        .components;
+        let spec = StokesWaveSpec {
+            amplitude_m: 0.3,
+            wavelength_m: 14.0,
+            direction_deg: 40.0,
+            phase_deg: 10.0,
+            order: 3,
+        };
+        waves.push(StokesWave::new(&spec, f64::INFINITY).unwrap().0);
+        let bank = FilterBank::new(&waves);
+        let h = 1e-4;
+        for footprint in [0.0, 0.05, 0.4, 1.5] {
+            for k in 0..40 {
+                let p = DVec2::new(431_000.0 + 7.3 * k as f64, 6_100_000.0 + 3.1 * k as f64);
+                let jet = bank.filtered_jet(footprint, p, 1.5);
+                assert_eq!(jet.slope, bank.filtered_slope(footprint, p, 1.5));
+                let dx = (bank
+                    .filtered_slope(footprint, p + DVec2::X * h, 1.5)
+                    .gradient
+                    - bank
+                        .filtered_slope(footprint, p - DVec2::X * h, 1.5)
+                        .gradient)
+                    / (2.0 * h);
+                let dy = (bank
+                    .filtered_slope(footprint, p + DVec2::Y * h, 1.5)
+                    .gradient
+                    - bank
+                        .filtered_slope(footprint, p - DVec2::Y * h, 1.5)
+                        .gradient)
+                    / (2.0 * h);
+                let scale = 1.0 + dx.length() + dy.length();
+                let close = |a: f64, b: f64| (a - b).abs() < 1e-4 * scale;
+                assert!(
+                    close(jet.hessian.xx, dx.x),
+                    "L = {footprint}: {jet:?} vs {dx}"
+                );
+                assert!(close(jet.hessian.xy, dx.y) && close(jet.hessian.xy, dy.x));
+                assert!(
+                    close(jet.hessian.yy, dy.y),
+                    "L = {footprint}: {jet:?} vs {dy}"
+                );
+            }
+        }
+    }
+
+    /// The first-order expansion from a jet reaches a point δ away within the Taylor
+    /// remainder of each harmonic's slope: |sin(θ + ε) − sin θ − ε cos θ| ≤ ε²/2 with
+    /// ε = n k·δ, times the harmonic's weighted slope amplitude w n k a_n.
+    #[test]
+    fn the_jet_extrapolates_within_the_taylor_remainder() {
+        use crate::waves::footprint::resolved_weight;
+        let waves = wind_waves(
+            &WindSpec {
+                speed_m_s: 8.0,
+                direction_deg: 250.0,
+                seed: 3,
+                spectrum: SpectrumKind::PiersonMoskowitz,
+                fetch_m: None,
+                components: 16,
+            },
+            f64::INFINITY,
+        )
+        .unwrap()
+        .components;
+        let bank = FilterBank::new(&waves);
+        let mut largest_share = 0.0f64;
+        for footprint in [0.02, 0.1, 0.5, 2.0] {
+            for k in 0..200 {
+                let p = DVec2::new(500_000.0 + 1.37 * k as f64, 6_200_000.0 + 0.71 * k as f64);
+                // Up to half a footprint in any direction: a sample's distance from its
+                // pixel's centre.
+                let angle = 0.7 * k as f64;
+                let step = 0.5 * footprint * (k % 7) as f64 / 6.0;
+                let delta = DVec2::new(angle.cos(), angle.sin()) * step;
+                let jet = bank.filtered_jet(footprint, p, 0.75);
+                let extrapolated = jet.slope.gradient + jet.hessian.times(delta);
+                let exact = bank.filtered_slope(footprint, p + delta, 0.75).gradient;
+                let remainder: f64 = waves
+                    .iter()
+                    .map(|w| {
+                        let kd = w.wave_vector().dot(delta).abs();
+                        let k = w.wave_vector().length();
+                        w.harmonics()
+                            .iter()
+                            .enumerate()
+                            .map(|(n, a)| {
+                                let n = (n + 1) as f64;
+                                let weight = resolved_weight(w.wavelength_m() / n, footprint);
+                                weight * n * k * a.abs() * 0.5 * (n * kd).powi(2)
+                            })
+                            .sum::<f64>()
+                    })
+                    .sum();
+                let error = (extrapolated - exact).length();
+                assert!(
+                    error <= remainder + 1e-9,
+                    "L = {footprint}, δ = {delta}: error {error} > remainder {remainder}"
+                );
+                if jet.slope.gradient.length() > 0.0 {
+                    largest_share = largest_share.max(error / jet.slope.gradient.length());
+                }
+            }
+        }
+        assert!(
+            largest_share > 0.0,
+            "the test must exercise a nonzero extrapolation"
+        );
     }
 }

@@ -1,0 +1,125 @@
+//! The filtered wave slope evaluated once per pixel, at the point where the pixel's centre
+//! ray meets the water, with its Hessian, so that every sample of the pixel takes its slope
+//! from the first-order Taylor expansion instead of summing the wave components again.
+//!
+//! Why this is accurate enough: a sample lies at most about half a footprint L from the
+//! pixel's centre point, and a wave component enters the normal only once λ > 4L (weight 0
+//! there, 1 from 8L: `waves::footprint`). The first term dropped by the expansion is
+//! ½ (k·δ)² of the component's slope amplitude, k·δ ≤ 2π·½L/λ: 0.39 rad, so 7.7 % of that
+//! component's slope, at the shortest fully resolved wave (λ = 8L), 31 % at 4L where its
+//! weight is 0, and it falls as (L/λ)² for longer waves. On the lake's wind sea the
+//! extrapolated normals differ from the per-sample sums by the figures in docs/waves.md
+//! (`tests/waves_render.rs` bounds the frame's difference). The unresolved slope variance,
+//! which depends only on the footprint, is the pixel's for all its samples.
+//!
+//! Cost: one sum with curvature per pixel (about 1.3 times a slope-only sum) instead of one
+//! per sample; at 4 samples per pixel the waves' share of the frame falls to about a third
+//! (docs/performance.md).
+
+use super::wave_normals::{footprint_m, unresolved_slope_variance};
+use crate::camera::PinholeCamera;
+use crate::raster::gbuffer::{GBuffer, SurfaceKind};
+use crate::waves::filter_bank::FilterBank;
+use glam::{DVec2, Vec2};
+use rayon::prelude::*;
+
+/// One pixel's expansion point and the filtered slope's value and gradient there.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct WaveJet {
+    /// Where the centre ray meets the water, in render coordinates (x, y) [m].
+    centre: Vec2,
+    /// The filtered slope ∇η at `centre`.
+    slope: Vec2,
+    /// ∇∇η at `centre`: xx, xy, yy [m⁻¹].
+    hessian: [f32; 3],
+    /// The slope variance of what the pixel does not resolve, for the glint lobe.
+    slope_variance: f32,
+    /// False where the centre ray does not reach the water (sky, horizon): those pixels'
+    /// samples sum the components themselves.
+    valid: bool,
+}
+
+/// The slope of what a sample's pixel resolves, and the variance of the rest.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampleSlope {
+    pub gradient: DVec2,
+    pub slope_variance: f64,
+}
+
+/// A frame's per-pixel wave jets, in the G-buffer's row-major pixel order.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PixelWaveJets {
+    jets: Vec<WaveJet>,
+}
+
+impl PixelWaveJets {
+    /// The jets at `time_s` of the pixels whose sample in `gbuffer` is water, for the water
+    /// plane z = `water_level_m` (the flat plane, or the TIN's water faces, which lie in it).
+    /// Other pixels get none: their samples that see water sum the components themselves.
+    pub fn compute(
+        gbuffer: &GBuffer,
+        camera: &PinholeCamera,
+        water_level_m: f64,
+        explicit: &FilterBank,
+        wind: &FilterBank,
+        wind_slope_variance: Option<f64>,
+        time_s: f64,
+    ) -> PixelWaveJets {
+        let width = camera.width() as usize;
+        let camera_site = camera.position_site();
+        let level_render = water_level_m - camera_site.z;
+        let focal_px = camera.focal_px();
+        let mut jets = vec![WaveJet::default(); width * camera.height() as usize];
+        jets.par_chunks_mut(width)
+            .zip(gbuffer.samples.par_chunks(width))
+            .enumerate()
+            .for_each(|(y, (row, samples))| {
+                for (x, (jet, sample)) in row.iter_mut().zip(samples).enumerate() {
+                    if sample.kind != SurfaceKind::Water {
+                        continue;
+                    }
+                    let pixel = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
+                    let direction = camera.ray_direction(pixel);
+                    if direction.z >= 0.0 || level_render >= 0.0 {
+                        continue;
+                    }
+                    let centre = direction * (level_render / direction.z);
+                    let footprint = footprint_m(centre, focal_px);
+                    let plan = DVec2::new(camera_site.x + centre.x, camera_site.y + centre.y);
+                    let swell = explicit.filtered_jet(footprint, plan, time_s);
+                    let sea = wind.filtered_jet(footprint, plan, time_s);
+                    let slope = swell.slope.gradient + sea.slope.gradient;
+                    let hessian = [
+                        swell.hessian.xx + sea.hessian.xx,
+                        swell.hessian.xy + sea.hessian.xy,
+                        swell.hessian.yy + sea.hessian.yy,
+                    ];
+                    *jet = WaveJet {
+                        centre: Vec2::new(centre.x as f32, centre.y as f32),
+                        slope: slope.as_vec2(),
+                        hessian: hessian.map(|h| h as f32),
+                        slope_variance: unresolved_slope_variance(
+                            &swell.slope,
+                            &sea.slope,
+                            wind_slope_variance,
+                        ) as f32,
+                        valid: true,
+                    };
+                }
+            });
+        PixelWaveJets { jets }
+    }
+
+    /// The slope at the water sample `index` (its pixel, row-major) at render-frame plan
+    /// position `plan`, or None where the pixel has no jet.
+    pub fn slope_at(&self, index: usize, plan: Vec2) -> Option<SampleSlope> {
+        let jet = self.jets.get(index).filter(|j| j.valid)?;
+        let d = plan - jet.centre;
+        let [xx, xy, yy] = jet.hessian;
+        let gradient = jet.slope + Vec2::new(xx * d.x + xy * d.y, xy * d.x + yy * d.y);
+        Some(SampleSlope {
+            gradient: gradient.as_dvec2(),
+            slope_variance: jet.slope_variance as f64,
+        })
+    }
+}
