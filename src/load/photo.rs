@@ -339,23 +339,29 @@ fn side_along_sensor_width(width: u32, height: u32, orientation: u8) -> u32 {
     }
 }
 
-/// The `TooLarge` error when `image`'s own side limits fired (the header's size is read
-/// again, since the limit error does not carry it).
+/// The error for `image`'s own limits firing: `TooLarge` when a side is over the limit
+/// (the header's size is read again, since the limit error does not carry it), else the
+/// decoder's memory budget.
 fn too_large_from_header(path: &Path, bytes: &[u8], limits: &PhotoLimits) -> PhotoError {
     let size = ImageReader::new(std::io::Cursor::new(bytes))
         .with_guessed_format()
         .ok()
         .and_then(|r| r.into_dimensions().ok());
     match size {
-        Some((width, height)) => PhotoError::TooLarge {
+        Some((width, height)) if width > limits.max_side || height > limits.max_side => {
+            PhotoError::TooLarge {
+                path: path.to_owned(),
+                width,
+                height,
+                max_side: limits.max_side,
+            }
+        }
+        _ => PhotoError::Decode {
             path: path.to_owned(),
-            width,
-            height,
-            max_side: limits.max_side,
-        },
-        None => PhotoError::Decode {
-            path: path.to_owned(),
-            message: format!("beyond the size limit of {} pixels a side", limits.max_side),
+            message: format!(
+                "the decoder would need more than the memory budget of {} bytes",
+                limits.max_decoded_bytes
+            ),
         },
     }
 }
