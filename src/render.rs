@@ -114,6 +114,9 @@ pub struct PreparedScene {
     pub warnings: Vec<String>,
     /// Per mesh entry of the scene: what its file contained.
     pub mesh_stats: Vec<ModelStats>,
+    /// Per mesh entry of the scene: the files its model file refers to (MTL, textures,
+    /// buffers), for the sidecar.
+    pub mesh_referenced_files: Vec<Vec<std::path::PathBuf>>,
     /// The triangles (indices into `geometry.triangles`) of the meshes with role
     /// "proposed": the new construction a montage draws over the photo.
     pub proposed_triangles: Vec<std::ops::Range<u32>>,
@@ -251,6 +254,10 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         water_level_m: scene.water.level_m,
         warnings,
         mesh_stats: models.iter().map(|m| m.stats).collect(),
+        mesh_referenced_files: models[..scene.meshes.len()]
+            .iter()
+            .map(|m| m.referenced_files.clone())
+            .collect(),
         proposed_triangles,
         load_time: start.elapsed(),
     })
@@ -379,6 +386,7 @@ fn land_terrain(tin: &Tin, level_m: f64, albedo: crate::radiometry::Rgb) -> Mode
             ..Default::default()
         },
         warnings: Vec::new(),
+        referenced_files: Vec::new(),
     }
 }
 

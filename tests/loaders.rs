@@ -995,3 +995,52 @@ fn mutated_obj_files_never_panic() {
         }
     }
 }
+
+/// The files a model refers to are listed for the render's sidecar: an OBJ's MTL libraries
+/// and diffuse textures, a glTF's external buffers (not its `data:` URIs).
+#[test]
+fn models_list_the_files_they_refer_to() {
+    let dir = scratch_dir("referenced");
+    let texture = image::RgbImage::from_pixel(2, 2, image::Rgb([200, 100, 50]));
+    texture.save(dir.join("wood.png")).unwrap();
+    write(
+        &dir,
+        "mats/a.mtl",
+        "newmtl a\nKd 1 1 1\nmap_Kd ../wood.png\n",
+    );
+    write(&dir, "b.mtl", "newmtl b\nKd 0.5 0.5 0.5\n");
+    let obj = write(
+        &dir,
+        "tri.obj",
+        "mtllib mats/a.mtl\nmtllib b.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\nusemtl b\nf 1 3 2\n",
+    );
+    let model = load_ok(&obj);
+    assert!(model.warnings.is_empty(), "{:?}", model.warnings);
+    assert_eq!(
+        model.referenced_files,
+        [
+            dir.join("mats/a.mtl"),
+            dir.join("b.mtl"),
+            dir.join("mats/../wood.png")
+        ]
+    );
+
+    // Box.gltf with its data-URI buffer moved into an external file.
+    let text = fs::read_to_string(Path::new(KHRONOS).join("Box/Box.gltf")).unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let uri = json["buffers"][0]["uri"].as_str().unwrap().to_owned();
+    let data = uri.split_once(',').unwrap().1;
+    let bytes = base64::engine::general_purpose::STANDARD
+        .decode(data)
+        .unwrap();
+    write(&dir, "box.bin", bytes);
+    json["buffers"][0]["uri"] = "box.bin".into();
+    let gltf = write(&dir, "box.gltf", json.to_string());
+    assert_eq!(load_ok(&gltf).referenced_files, [dir.join("box.bin")]);
+    // Data URIs name no file.
+    assert!(
+        load_ok(&Path::new(KHRONOS).join("Box/Box.gltf"))
+            .referenced_files
+            .is_empty()
+    );
+}

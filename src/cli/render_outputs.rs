@@ -132,6 +132,11 @@ pub fn render_and_write_frame(
     for file in scene.input_files() {
         inputs.push(hash_file(&file.field, &file.path)?);
     }
+    for (mesh, files) in scene.meshes.iter().zip(&prepared.mesh_referenced_files) {
+        for file in files {
+            inputs.push(hash_file(&format!("{} (referenced)", mesh.field), file)?);
+        }
+    }
     let sidecar = Sidecar {
         program: Program::this(),
         created_utc: utc_timestamp(std::time::SystemTime::now()),

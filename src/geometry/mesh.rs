@@ -70,6 +70,9 @@ pub struct Model {
     /// Things the loader tolerated but the user should know (a missing MTL file, skipped
     /// line primitives, …), each naming the file.
     pub warnings: Vec<String>,
+    /// The existing files the model file refers to (an OBJ's MTL libraries and diffuse
+    /// textures, a glTF's buffer and image files), for the render's sidecar to hash.
+    pub referenced_files: Vec<PathBuf>,
 }
 
 #[cfg(test)]

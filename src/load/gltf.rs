@@ -113,6 +113,7 @@ fn load_gltf_bytes(path: &Path, bytes: &[u8], options: &LoadOptions) -> Result<M
         materials,
         stats,
         warnings,
+        referenced_files: referenced_files(folder, document),
     })
 }
 
@@ -307,6 +308,27 @@ impl UriError {
             UriError::Io(file, e) => format!("cannot read {}: {e}", file.display()),
         }
     }
+}
+
+/// The existing files that the document's buffer and image URIs name (not `data:` URIs),
+/// each once, in document order.
+fn referenced_files(folder: &Path, document: &gltf::Document) -> Vec<PathBuf> {
+    let json = document.as_json();
+    let uris = json
+        .buffers
+        .iter()
+        .filter_map(|b| b.uri.as_deref())
+        .chain(json.images.iter().filter_map(|i| i.uri.as_deref()));
+    let mut files: Vec<PathBuf> = Vec::new();
+    for uri in uris.filter(|u| !u.starts_with("data:")) {
+        if let Ok(file) = resolve_relative_uri(folder, uri)
+            && file.is_file()
+            && !files.contains(&file)
+        {
+            files.push(file);
+        }
+    }
+    files
 }
 
 /// The bytes of a `data:` URI or of a relative file URI resolved inside `folder`.

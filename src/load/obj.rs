@@ -61,14 +61,28 @@ pub(crate) fn load_obj(path: &Path, options: &LoadOptions) -> Result<Model, Load
     let obj_materials = obj_materials.unwrap_or_default();
 
     let mut warnings = warnings.into_inner();
+    let libraries = libraries.into_inner();
     let mut materials = convert_materials(
         path,
         &obj_materials,
-        &libraries.into_inner(),
+        &libraries,
         folder,
         options,
         &mut warnings,
     );
+    let mut referenced_files: Vec<PathBuf> = libraries.iter().map(|l| l.path.clone()).collect();
+    for (m, library_folder) in obj_materials.iter().zip(
+        libraries
+            .iter()
+            .flat_map(|l| std::iter::repeat_n(l.folder.as_path(), l.material_count)),
+    ) {
+        if let Some(name) = &m.diffuse_texture {
+            let texture = library_folder.join(texture_file_name(name));
+            if texture.is_file() && !referenced_files.contains(&texture) {
+                referenced_files.push(texture);
+            }
+        }
+    }
     let mut default_material = None;
     let mut meshes = Vec::new();
     let mut vertices = 0;
@@ -110,6 +124,7 @@ pub(crate) fn load_obj(path: &Path, options: &LoadOptions) -> Result<Model, Load
         materials,
         stats,
         warnings,
+        referenced_files,
     })
 }
 
@@ -281,6 +296,7 @@ fn check_face<'a>(
 
 /// Where one MTL file's materials came from, so that `map_Kd` resolves against its folder.
 struct MaterialLibrary {
+    path: PathBuf,
     folder: PathBuf,
     material_count: usize,
 }
@@ -318,6 +334,7 @@ fn load_material_library(
     match tobj::load_mtl_buf(&mut reader) {
         Ok((materials, names)) => {
             libraries.borrow_mut().push(MaterialLibrary {
+                path: mtl_path.to_path_buf(),
                 folder: mtl_path.parent().unwrap_or(Path::new("")).to_path_buf(),
                 material_count: materials.len(),
             });

@@ -14,8 +14,9 @@ pub struct InputFile {
 
 impl Scene {
     /// The files the scene names, in the order of the file's tables. Files a mesh refers to
-    /// itself (an OBJ's MTL and textures, a glTF's buffers and images) are not listed; the
-    /// bottom albedo map's world file is, since the scene implies it.
+    /// itself (an OBJ's MTL and textures, a glTF's buffers and images) are the loader's to
+    /// list (`Model::referenced_files`); the bottom albedo map's world file is listed here,
+    /// since the scene implies it.
     pub fn input_files(&self) -> Vec<InputFile> {
         let mut files = Vec::new();
         let mut push = |field: String, path: &PathBuf| {
