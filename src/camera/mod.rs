@@ -7,8 +7,21 @@
 //! (the convention of photogrammetry, so a calibrated photo camera drops in unchanged), and
 //! pixel coordinates have their origin at the top-left corner of the image, with pixel (i, j)
 //! covering [i, i+1) × [j, j+1) and its centre at (i + ½, j + ½).
+//!
+//! A camera may carry radial distortion k1 ([`distortion`]): [`PinholeCamera::project`] and
+//! [`PinholeCamera::ray_direction`] apply and undo it, while the rasterizer's
+//! [`PinholeCamera::clip_from_render`] is the linear part only. The renderer therefore draws
+//! through [`PinholeCamera::undistorted_cover`] and resamples (render::lens_warp).
 
+pub mod calibrate;
+pub mod distortion;
+pub mod orientation;
+pub mod parameters;
+
+use distortion::RadialK1;
 use glam::{DMat3, DVec2, DVec3, Mat3, Vec3};
+pub use orientation::YawPitchRoll;
+pub use parameters::CameraParameters;
 
 /// Why a camera could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -25,6 +38,32 @@ pub enum CameraError {
         "image size {0}×{1} exceeds {MAX_IMAGE_PIXELS} pixels (the renderer keeps about 100 bytes per pixel)"
     )]
     TooManyPixels(u32, u32),
+    #[error("focal_px = {0} must be a positive finite number of pixels")]
+    FocalLength(f64),
+    #[error("principal_point_px = ({0}, {1}) must be finite")]
+    PrincipalPoint(f64, f64),
+    #[error("the rotation is not a rotation matrix (rows must be orthonormal, determinant +1)")]
+    NotARotation,
+    #[error(
+        "k1 = {k1} folds the image over: the frame's corner lies at normalised radius {corner_radius:.4}, beyond the largest radius {max_radius:.4} the k1 model can undo"
+    )]
+    DistortionFolds {
+        k1: f64,
+        corner_radius: f64,
+        max_radius: f64,
+    },
+    #[error(
+        "the camera was calibrated at {}×{} and cannot be used at {}×{}: the aspect ratio differs (resize the photo without cropping, or render at a size of the same shape)",
+        .calibrated.0, .calibrated.1, .requested.0, .requested.1
+    )]
+    AspectRatio {
+        calibrated: (u32, u32),
+        requested: (u32, u32),
+    },
+    #[error(
+        "the undistorted image covering this lens's frame would be {0}×{1}, beyond the renderer's limits"
+    )]
+    CoverTooLarge(u32, u32),
 }
 
 /// Largest image side the rasterizer's fixed-point range is sized for.
@@ -39,8 +78,19 @@ pub struct PinholeCamera {
     camera_from_site: DMat3,
     focal_px: f64,
     principal_point_px: DVec2,
+    lens: RadialK1,
     width: u32,
     height: u32,
+}
+
+fn check_size(width: u32, height: u32) -> Result<(), CameraError> {
+    if width == 0 || height == 0 || width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
+        return Err(CameraError::ImageSize(width, height));
+    }
+    if width as u64 * height as u64 > MAX_IMAGE_PIXELS {
+        return Err(CameraError::TooManyPixels(width, height));
+    }
+    Ok(())
 }
 
 impl PinholeCamera {
@@ -54,12 +104,7 @@ impl PinholeCamera {
         width: u32,
         height: u32,
     ) -> Result<PinholeCamera, CameraError> {
-        if width == 0 || height == 0 || width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
-            return Err(CameraError::ImageSize(width, height));
-        }
-        if width as u64 * height as u64 > MAX_IMAGE_PIXELS {
-            return Err(CameraError::TooManyPixels(width, height));
-        }
+        check_size(width, height)?;
         if !(fov_y_deg > 0.0 && fov_y_deg <= 179.0) {
             return Err(CameraError::FieldOfView(fov_y_deg));
         }
@@ -81,9 +126,154 @@ impl PinholeCamera {
             camera_from_site: DMat3::from_cols(right, down, forward).transpose(),
             focal_px,
             principal_point_px: DVec2::new(0.5 * width as f64, 0.5 * height as f64),
+            lens: RadialK1::NONE,
             width,
             height,
         })
+    }
+
+    /// A camera from calibrated parameters (principal point anywhere, radial distortion k1).
+    pub fn from_parameters(p: &CameraParameters) -> Result<PinholeCamera, CameraError> {
+        check_size(p.width, p.height)?;
+        if !(p.focal_px.is_finite() && p.focal_px > 0.0) {
+            return Err(CameraError::FocalLength(p.focal_px));
+        }
+        if !p.principal_point_px.is_finite() {
+            return Err(CameraError::PrincipalPoint(
+                p.principal_point_px.x,
+                p.principal_point_px.y,
+            ));
+        }
+        let r = p.camera_from_site;
+        if !r.is_finite()
+            || !(r * r.transpose()).abs_diff_eq(DMat3::IDENTITY, 1e-9)
+            || (r.determinant() - 1.0).abs() > 1e-9
+        {
+            return Err(CameraError::NotARotation);
+        }
+        let camera = PinholeCamera {
+            position_site: p.position_m,
+            camera_from_site: r,
+            focal_px: p.focal_px,
+            principal_point_px: p.principal_point_px,
+            lens: p.lens,
+            width: p.width,
+            height: p.height,
+        };
+        if !p.lens.k1.is_finite() {
+            return Err(CameraError::DistortionFolds {
+                k1: p.lens.k1,
+                corner_radius: f64::NAN,
+                max_radius: f64::NAN,
+            });
+        }
+        let corner_radius = camera.frame_corner_radius();
+        if corner_radius >= p.lens.max_radius() {
+            return Err(CameraError::DistortionFolds {
+                k1: p.lens.k1,
+                corner_radius,
+                max_radius: p.lens.max_radius(),
+            });
+        }
+        Ok(camera)
+    }
+
+    /// The parameters this camera was built from.
+    pub fn parameters(&self) -> CameraParameters {
+        CameraParameters {
+            position_m: self.position_site,
+            camera_from_site: self.camera_from_site,
+            focal_px: self.focal_px,
+            principal_point_px: self.principal_point_px,
+            lens: self.lens,
+            width: self.width,
+            height: self.height,
+        }
+    }
+
+    /// The largest normalised (distorted) radius of the image frame: its farthest corner.
+    fn frame_corner_radius(&self) -> f64 {
+        let (w, h) = (self.width as f64, self.height as f64);
+        [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)]
+            .into_iter()
+            .map(|(x, y)| ((DVec2::new(x, y) - self.principal_point_px) / self.focal_px).length())
+            .fold(0.0, f64::max)
+    }
+
+    pub fn principal_point_px(&self) -> DVec2 {
+        self.principal_point_px
+    }
+
+    pub fn k1(&self) -> f64 {
+        self.lens.k1
+    }
+
+    /// Whether the camera is linear (k1 = 0), so that `clip_from_render` is its projection.
+    pub fn is_linear(&self) -> bool {
+        self.lens.k1 == 0.0
+    }
+
+    /// A linear camera (k1 = 0) with the same pose and focal length whose image covers every
+    /// ray of this camera's frame, with `margin_px` pixels to spare on each side for
+    /// resampling. The two pixel grids do not line up (the distortion moves every pixel by
+    /// a different amount): `render::lens_warp` resamples from one to the other. A linear
+    /// camera is its own cover.
+    pub fn undistorted_cover(&self, margin_px: u32) -> Result<PinholeCamera, CameraError> {
+        if self.is_linear() {
+            return Ok(*self);
+        }
+        // The frame's border, undistorted: for radial distortion the extreme undistorted
+        // coordinates lie on the border (the map is monotone in the radius), so sampling it
+        // densely bounds the cover.
+        let (w, h) = (self.width as f64, self.height as f64);
+        let steps = 256;
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        for i in 0..=steps {
+            let t = i as f64 / steps as f64;
+            for border in [
+                DVec2::new(t * w, 0.0),
+                DVec2::new(t * w, h),
+                DVec2::new(0.0, t * h),
+                DVec2::new(w, t * h),
+            ] {
+                let u = self
+                    .undistorted_pixel(border)
+                    .ok_or(CameraError::DistortionFolds {
+                        k1: self.lens.k1,
+                        corner_radius: self.frame_corner_radius(),
+                        max_radius: self.lens.max_radius(),
+                    })?;
+                lo = lo.min(u);
+                hi = hi.max(u);
+            }
+        }
+        let margin = margin_px as f64;
+        let origin = (lo - DVec2::splat(margin)).floor();
+        let size = (hi + DVec2::splat(margin)).ceil() - origin;
+        let (width, height) = (size.x as u32, size.y as u32);
+        if size.x > MAX_IMAGE_SIDE as f64
+            || size.y > MAX_IMAGE_SIDE as f64
+            || check_size(width, height).is_err()
+        {
+            return Err(CameraError::CoverTooLarge(width, height));
+        }
+        Ok(PinholeCamera {
+            principal_point_px: self.principal_point_px - origin,
+            lens: RadialK1::NONE,
+            width,
+            height,
+            ..*self
+        })
+    }
+
+    /// Where a (distorted) pixel of this camera would lie in a linear camera of the same
+    /// focal length and principal point; `None` beyond the lens model's fold.
+    pub fn undistorted_pixel(&self, pixel: DVec2) -> Option<DVec2> {
+        let distorted = (pixel - self.principal_point_px) / self.focal_px;
+        self.lens
+            .undistort(distorted)
+            .map(|u| u * self.focal_px + self.principal_point_px)
     }
 
     pub fn width(&self) -> u32 {
@@ -114,7 +304,7 @@ impl PinholeCamera {
 
     /// The linear map from render coordinates to homogeneous pixel coordinates (x_c, y_c, w):
     /// pixel = (x_c/w, y_c/w), and w is the depth along the viewing direction [m].
-    /// It is K·R, with K the intrinsic matrix.
+    /// It is K·R, with K the intrinsic matrix: the camera's linear part, without k1.
     pub fn clip_from_render(&self) -> Mat3 {
         let k = DMat3::from_cols(
             DVec3::new(self.focal_px, 0.0, 0.0),
@@ -125,26 +315,39 @@ impl PinholeCamera {
     }
 
     /// Projects a site point to pixel coordinates and its depth w, or `None` behind the camera.
+    /// Applies k1: pixel = f · x_u (1 + k1 |x_u|²) + c, x_u = (x/z, y/z) in the camera frame.
     pub fn project(&self, p_site: DVec3) -> Option<(DVec2, f64)> {
         let c = self.camera_from_site * (p_site - self.position_site);
         (c.z > 0.0).then(|| {
+            if self.is_linear() {
+                // The linear camera's exact arithmetic of old, so k1 = 0 renders stay
+                // byte-identical.
+                return (
+                    DVec2::new(
+                        self.focal_px * c.x / c.z + self.principal_point_px.x,
+                        self.focal_px * c.y / c.z + self.principal_point_px.y,
+                    ),
+                    c.z,
+                );
+            }
+            let undistorted = DVec2::new(c.x / c.z, c.y / c.z);
             (
-                DVec2::new(
-                    self.focal_px * c.x / c.z + self.principal_point_px.x,
-                    self.focal_px * c.y / c.z + self.principal_point_px.y,
-                ),
+                self.focal_px * self.lens.distort(undistorted) + self.principal_point_px,
                 c.z,
             )
         })
     }
 
-    /// The unit ray direction in render (= site) axes through pixel coordinates `pixel`.
+    /// The unit ray direction in render (= site) axes through pixel coordinates `pixel`,
+    /// with k1 undone. A pixel beyond the lens model's fold (only possible outside the
+    /// frame, which `from_parameters` checks) gets the ray of the fold's radius.
     pub fn ray_direction(&self, pixel: DVec2) -> DVec3 {
-        let c = DVec3::new(
-            (pixel.x - self.principal_point_px.x) / self.focal_px,
-            (pixel.y - self.principal_point_px.y) / self.focal_px,
-            1.0,
-        );
+        let distorted = (pixel - self.principal_point_px) / self.focal_px;
+        let undistorted = self.lens.undistort(distorted).unwrap_or_else(|| {
+            let edge = distorted.normalize_or_zero() * self.lens.max_radius();
+            self.lens.undistort(edge * (1.0 - 1e-12)).unwrap_or(edge)
+        });
+        let c = undistorted.extend(1.0);
         (self.camera_from_site.transpose() * c).normalize()
     }
 }
@@ -205,6 +408,90 @@ mod tests {
         let (px, w) = cam.project(p).unwrap();
         assert!(((clip.x / clip.z) as f64 - px.x).abs() < 1e-3);
         assert!(((clip.z as f64) - w).abs() < 1e-4);
+    }
+
+    fn distorted(k1: f64) -> PinholeCamera {
+        PinholeCamera::from_parameters(&CameraParameters {
+            position_m: DVec3::new(10.0, -20.0, 4.0),
+            camera_from_site: YawPitchRoll {
+                yaw_deg: 20.0,
+                pitch_deg: -6.0,
+                roll_deg: 1.5,
+            }
+            .camera_from_site(),
+            focal_px: 700.0,
+            principal_point_px: DVec2::new(331.0, 176.5),
+            lens: RadialK1 { k1 },
+            width: 640,
+            height: 360,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn rays_and_projection_are_inverse_with_k1() {
+        for k1 in [-0.2, -0.05, 0.1] {
+            let cam = distorted(k1);
+            for pixel in [
+                DVec2::new(0.5, 0.5),
+                DVec2::new(639.5, 12.25),
+                DVec2::new(300.0, 359.9),
+                DVec2::new(331.0, 176.5),
+            ] {
+                let d = cam.ray_direction(pixel);
+                let p = cam.position_site() + d * 37.0;
+                let (back, w) = cam.project(p).unwrap();
+                assert!((back - pixel).length() < 1e-9, "k1 {k1}: {pixel} → {back}");
+                assert!(w > 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn k1_moves_a_point_by_the_stated_factor() {
+        let (plain, barrel) = (distorted(0.0), distorted(-0.1));
+        let p = DVec3::new(30.0, 40.0, 6.0);
+        let (u, _) = plain.project(p).unwrap();
+        let (d, _) = barrel.project(p).unwrap();
+        let x_u = (u - plain.principal_point_px()) / plain.focal_px();
+        let expected = plain.principal_point_px()
+            + plain.focal_px() * x_u * (1.0 - 0.1 * x_u.length_squared());
+        assert!((d - expected).length() < 1e-9);
+        assert!(
+            (d - barrel.principal_point_px()).length() < (u - plain.principal_point_px()).length()
+        );
+    }
+
+    #[test]
+    fn the_cover_camera_sees_every_ray_of_the_frame() {
+        for k1 in [-0.2, 0.15] {
+            let cam = distorted(k1);
+            let cover = cam.undistorted_cover(2).unwrap();
+            assert!(cover.is_linear());
+            for pixel in [
+                DVec2::new(0.0, 0.0),
+                DVec2::new(640.0, 360.0),
+                DVec2::new(0.0, 180.0),
+            ] {
+                let p = cam.position_site() + cam.ray_direction(pixel) * 10.0;
+                let (q, _) = cover.project(p).unwrap();
+                assert!(q.x >= 2.0 && q.y >= 2.0, "{k1}: {q}");
+                assert!(q.x <= cover.width() as f64 - 2.0 && q.y <= cover.height() as f64 - 2.0);
+            }
+        }
+        // Barrel distortion needs a larger undistorted image.
+        let cover = distorted(-0.2).undistorted_cover(0).unwrap();
+        assert!(cover.width() > 640 && cover.height() > 360);
+    }
+
+    #[test]
+    fn a_lens_that_folds_inside_the_frame_is_refused() {
+        let mut p = distorted(0.0).parameters();
+        p.lens = RadialK1 { k1: -1.5 };
+        assert!(matches!(
+            PinholeCamera::from_parameters(&p),
+            Err(CameraError::DistortionFolds { .. })
+        ));
     }
 
     #[test]

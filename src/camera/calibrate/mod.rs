@@ -1,0 +1,1 @@
+//! Camera calibration from surveyed control points (placeholder while the solver is written).
