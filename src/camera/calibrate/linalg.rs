@@ -176,7 +176,11 @@ mod tests {
     #[test]
     fn eigenvectors_reproduce_the_matrix() {
         let rows: Vec<Vec<f64>> = (0..7)
-            .map(|i| (0..5).map(|j| ((i * 5 + j) as f64 * 0.7).sin()).collect())
+            .map(|i| {
+                (0..5)
+                    .map(|j| (((i * 5 + j) as f64 * 12.9898).sin() * 43758.5453).fract())
+                    .collect()
+            })
             .collect();
         let g = Square::gram(5, rows.iter().map(|r| r.as_slice()));
         let (values, vectors) = symmetric_eigen(&g);
@@ -202,7 +206,10 @@ mod tests {
         let truth = [0.3, -0.1, 0.5, 0.2, 0.9, -0.4, 0.1, 0.05, 1.0];
         let mut rows = Vec::new();
         for i in 0..8 {
-            let mut r: Vec<f64> = (0..9).map(|j| ((i * 9 + j) as f64 * 1.3).cos()).collect();
+            // Pseudo-random entries (a sinusoid's rows would span only two dimensions).
+            let mut r: Vec<f64> = (0..9)
+                .map(|j| (((i * 9 + j) as f64 * 12.9898).sin() * 43758.5453).fract())
+                .collect();
             // Make r orthogonal to the truth.
             let dot: f64 = r.iter().zip(&truth).map(|(a, b)| a * b).sum();
             let tt: f64 = truth.iter().map(|t| t * t).sum();
