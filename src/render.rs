@@ -20,6 +20,8 @@ use crate::waves::stokes::{StokesWave, WaveError};
 use glam::{DVec3, Vec2, Vec3};
 use std::time::{Duration, Instant};
 
+pub mod lens_warp;
+
 /// Image size, sampling and time for one render (the scene's `[output]`, possibly
 /// overridden).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -86,7 +88,12 @@ pub struct PreparedBathymetry {
 /// A scene made ready to render: meshes loaded and placed, the TIN built, waves set up,
 /// per-frame lighting computed.
 pub struct PreparedScene {
+    /// The camera the rasterizer and the shading use: linear (k1 = 0). It is the photo's
+    /// camera itself when that has no distortion, else the undistorted cover of its frame,
+    /// whose image `render` resamples to `photo_camera`'s pixels.
     pub camera: PinholeCamera,
+    /// The camera of the output image (the scene's, at the settings' size, with k1).
+    pub photo_camera: PinholeCamera,
     pub geometry: RasterScene,
     pub lighting: Lighting,
     /// The flat, unbounded water plane of a scene without bathymetry (whose water is the
@@ -114,6 +121,12 @@ pub struct PreparedScene {
 }
 
 impl PreparedScene {
+    /// Units of work `render` reports through its progress callback: `progress_total` for
+    /// the image actually rasterized (the undistorted cover when the lens distorts).
+    pub fn progress_total(&self, settings: &RenderSettings) -> u64 {
+        settings.samples_per_pixel as u64 * raster::band_count(self.camera.height())
+    }
+
     /// How this frame's water reflects the sun.
     pub fn sun_on_water(&self) -> SunOnWater {
         if self.waves.is_empty() && self.wind_slope_variance.is_none() {
@@ -128,19 +141,19 @@ impl PreparedScene {
 /// lighting.
 pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene, RenderError> {
     let start = Instant::now();
-    let c = &scene.camera;
-    let camera = PinholeCamera::look_at(
-        c.position_m,
-        c.look_at_m,
-        c.up,
-        c.fov_y_deg,
-        settings.width,
-        settings.height,
-    )
-    .map_err(|source| RenderError::Camera {
+    let camera_error = |source| RenderError::Camera {
         path: scene.source.clone(),
         source,
-    })?;
+    };
+    let photo_camera = scene
+        .camera
+        .camera(settings.width, settings.height)
+        .map_err(camera_error)?;
+    // The rasterizer projects linearly: a lens with k1 ≠ 0 is drawn through a linear camera
+    // covering its frame and resampled at the end (`lens_warp`); k1 = 0 draws directly.
+    let camera = photo_camera
+        .undistorted_cover(lens_warp::MARGIN_PX)
+        .map_err(camera_error)?;
     let mut models: Vec<Model> = Vec::with_capacity(scene.meshes.len());
     let mut warnings = Vec::new();
     for spec in &scene.meshes {
@@ -226,6 +239,7 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
     }
     Ok(PreparedScene {
         camera,
+        photo_camera,
         geometry,
         lighting: frame_lighting(scene)?,
         water: bathymetry.is_none().then(|| WaterPlane {
@@ -412,16 +426,19 @@ pub fn gbuffer_pass(
 
 /// Renders the prepared scene: one G-buffer + shade pass per sample offset, averaged.
 /// `progress` is called once per finished band of each pass (see `progress_total`).
+/// With lens distortion the passes draw the undistorted cover (`prepared.camera`) and the
+/// average is resampled to the photo camera's pixels.
 pub fn render(
     prepared: &PreparedScene,
     settings: &RenderSettings,
     progress: &(dyn Fn() + Sync),
 ) -> HdrImage {
-    let mut image = HdrImage::new(settings.width, settings.height);
+    let (width, height) = (prepared.camera.width(), prepared.camera.height());
+    let mut image = HdrImage::new(width, height);
     let offsets = raster::sample_offsets(settings.samples_per_pixel);
     let weight = 1.0 / offsets.len() as f32;
     // One set of raster buffers for every pass: no allocation per pass.
-    let mut target = RasterTarget::new(settings.width, settings.height);
+    let mut target = RasterTarget::new(width, height);
     for offset in offsets {
         gbuffer_pass(prepared, settings, offset, &mut target, progress);
         shade::shade_into(
@@ -434,5 +451,9 @@ pub fn render(
             &mut image.pixels,
         );
     }
-    image
+    if prepared.photo_camera.is_linear() {
+        image
+    } else {
+        lens_warp::distort(&image, &prepared.camera, &prepared.photo_camera)
+    }
 }

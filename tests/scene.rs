@@ -23,7 +23,10 @@ fn a_minimal_scene_gets_documented_defaults() {
     assert_eq!((scene.output.width, scene.output.height), (1280, 720));
     assert_eq!(scene.output.samples_per_pixel, 4);
     assert_eq!(scene.output.tone_map, ToneMap::Filmic);
-    assert_eq!(scene.camera.fov_y_deg, 45.0);
+    let aquatint::scene::CameraSpec::LookAt(camera) = &scene.camera else {
+        panic!("the minimal scene's camera is of the look-at form");
+    };
+    assert_eq!(camera.fov_y_deg, 45.0);
     assert_eq!(scene.water.preset.as_deref(), Some("kaneda-fine-day"));
     assert_eq!(scene.water.refractive_index, 1.333);
     assert_eq!(scene.bottom.depth_m, 8.0);

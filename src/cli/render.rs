@@ -5,7 +5,7 @@ use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
 use aquatint::output::exr::write_exr;
 use aquatint::output::png::{write_png, write_png16};
-use aquatint::render::{RenderSettings, prepare, progress_total, render};
+use aquatint::render::{RenderSettings, prepare, render};
 use aquatint::scene::load_scene;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -171,7 +171,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         ProgressBar::hidden()
     } else {
         let bar = ProgressBar::with_draw_target(
-            Some(progress_total(&settings) * frame_numbers.len() as u64),
+            Some(prepared.progress_total(&settings) * frame_numbers.len() as u64),
             ProgressDrawTarget::stderr(),
         );
         bar.set_style(ProgressStyle::with_template(

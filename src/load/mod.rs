@@ -11,6 +11,7 @@
 //! `catch_unwind`.
 
 pub mod albedo_map;
+pub mod control_points;
 mod delimited;
 mod error;
 pub mod geotiff;
@@ -22,6 +23,7 @@ mod soundings;
 mod survey_error;
 mod texture;
 
+pub use control_points::load_control_points;
 pub use error::LoadError;
 pub use geotiff::{GeoTiffGrid, RasterType, load_geotiff_grid};
 pub use shoreline::load_shoreline;

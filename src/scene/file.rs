@@ -32,13 +32,31 @@ pub struct OutputTable {
     pub tone_map: Option<String>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+/// `[camera]`: the look-at form (position_m, look_at_m, up, fov_y_deg), the calibrated
+/// form (position_m, yaw/pitch/roll_deg, focal_px, principal_point_px, k1, image_size_px),
+/// or `file` naming a TOML file whose own `[camera]` holds one of them.
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CameraTable {
-    pub position_m: [f64; 3],
-    pub look_at_m: [f64; 3],
+    pub file: Option<String>,
+    pub position_m: Option<[f64; 3]>,
+    pub look_at_m: Option<[f64; 3]>,
     pub up: Option<[f64; 3]>,
     pub fov_y_deg: Option<f64>,
+    pub yaw_deg: Option<f64>,
+    pub pitch_deg: Option<f64>,
+    pub roll_deg: Option<f64>,
+    pub focal_px: Option<f64>,
+    pub principal_point_px: Option<[f64; 2]>,
+    pub k1: Option<f64>,
+    pub image_size_px: Option<[u32; 2]>,
+}
+
+/// A camera file (`[camera] file = "camera.toml"`), as `aquatint calibrate` writes it.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraFile {
+    pub camera: CameraTable,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

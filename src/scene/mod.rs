@@ -7,6 +7,8 @@ pub mod file;
 pub mod locate;
 pub mod presets;
 
+use crate::camera::distortion::RadialK1;
+use crate::camera::{CameraError, CameraParameters, PinholeCamera, YawPitchRoll};
 use crate::geometry::transform::{Placement, UpAxis};
 use crate::optics::model::WaterModel;
 use crate::optics::sky_light::SkyLightMethod;
@@ -18,7 +20,7 @@ use crate::waves::spectrum::{SpectrumKind, WindSpec};
 use crate::waves::stokes::{StokesWave, StokesWaveSpec};
 pub use error::SceneError;
 use file::{Scale, SceneFile};
-use glam::{DVec3, Vec3};
+use glam::{DVec2, DVec3, Vec3};
 pub use presets::PhaseSpec;
 use std::path::{Path, PathBuf};
 
@@ -36,12 +38,43 @@ pub struct Output {
     pub tone_map: ToneMap,
 }
 
+/// The camera: placed by hand, or calibrated from a photo's control points.
 #[derive(Clone, Debug, PartialEq)]
-pub struct CameraSpec {
+pub enum CameraSpec {
+    LookAt(LookAtCamera),
+    /// Rendered at the calibration's size unless `[output]` or the command line asks for
+    /// another of the same aspect ratio, when the intrinsics scale with it
+    /// ([`CameraParameters::scaled_to`]).
+    Calibrated(CameraParameters),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct LookAtCamera {
     pub position_m: DVec3,
     pub look_at_m: DVec3,
     pub up: DVec3,
     pub fov_y_deg: f64,
+}
+
+impl CameraSpec {
+    pub fn position_m(&self) -> DVec3 {
+        match self {
+            CameraSpec::LookAt(c) => c.position_m,
+            CameraSpec::Calibrated(p) => p.position_m,
+        }
+    }
+
+    /// The camera for a `width` × `height` image.
+    pub fn camera(&self, width: u32, height: u32) -> Result<PinholeCamera, CameraError> {
+        match self {
+            CameraSpec::LookAt(c) => {
+                PinholeCamera::look_at(c.position_m, c.look_at_m, c.up, c.fov_y_deg, width, height)
+            }
+            CameraSpec::Calibrated(p) => {
+                PinholeCamera::from_parameters(&p.scaled_to(width, height)?)
+            }
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -275,9 +308,18 @@ impl Validator<'_> {
     }
 
     fn scene(&self, file: SceneFile) -> Result<Scene, SceneError> {
-        let output = self.output(file.output.unwrap_or_default())?;
         let water = self.water(file.water.unwrap_or_default())?;
-        let camera = self.camera(&file.camera, water.level_m)?;
+        let camera = self.camera_or_file(&file.camera, water.level_m)?;
+        let default_size = match &camera {
+            CameraSpec::Calibrated(p) => (p.width, p.height),
+            CameraSpec::LookAt(_) => (1280, 720),
+        };
+        let output = self.output(file.output.unwrap_or_default(), default_size)?;
+        if let CameraSpec::Calibrated(p) = &camera
+            && let Err(e) = p.scaled_to(output.width, output.height)
+        {
+            return Err(self.error(("output", None, "width"), e.to_string()));
+        }
         let sun = self.sun(file.sun.unwrap_or_default())?;
         let sky = self.sky(file.sky.unwrap_or_default())?;
         let bottom_given_depth = file.bottom.as_ref().is_some_and(|b| b.depth_m.is_some());
@@ -321,7 +363,7 @@ impl Validator<'_> {
         })
     }
 
-    fn output(&self, t: file::OutputTable) -> Result<Output, SceneError> {
+    fn output(&self, t: file::OutputTable, default_size: (u32, u32)) -> Result<Output, SceneError> {
         let side = |key, v: Option<u32>, default| {
             let v = v.unwrap_or(default);
             if (1..=crate::camera::MAX_IMAGE_SIDE).contains(&v) {
@@ -359,8 +401,8 @@ impl Validator<'_> {
         }
         Ok(Output {
             spectral_bands,
-            width: side("width", t.width, 1280)?,
-            height: side("height", t.height, 720)?,
+            width: side("width", t.width, default_size.0)?,
+            height: side("height", t.height, default_size.1)?,
             samples_per_pixel: samples,
             exposure_ev100: self.in_range(
                 ("output", None, "exposure_ev100"),
@@ -372,24 +414,119 @@ impl Validator<'_> {
         })
     }
 
+    /// `[camera]`, or the `[camera]` of the file it names (whose errors name that file).
+    fn camera_or_file(
+        &self,
+        t: &file::CameraTable,
+        water_level_m: f64,
+    ) -> Result<CameraSpec, SceneError> {
+        let Some(name) = &t.file else {
+            return self.camera(t, water_level_m);
+        };
+        let at = ("camera", None, "file");
+        let given = [
+            ("position_m", t.position_m.is_some()),
+            ("look_at_m", t.look_at_m.is_some()),
+            ("up", t.up.is_some()),
+            ("fov_y_deg", t.fov_y_deg.is_some()),
+            ("yaw_deg", t.yaw_deg.is_some()),
+            ("pitch_deg", t.pitch_deg.is_some()),
+            ("roll_deg", t.roll_deg.is_some()),
+            ("focal_px", t.focal_px.is_some()),
+            ("principal_point_px", t.principal_point_px.is_some()),
+            ("k1", t.k1.is_some()),
+            ("image_size_px", t.image_size_px.is_some()),
+        ];
+        if let Some((key, _)) = given.iter().find(|(_, g)| *g) {
+            return Err(self.error(
+                ("camera", None, key),
+                "the camera comes from `file`; give the other camera fields there, not here",
+            ));
+        }
+        let path = self.existing_file(at, name, "camera")?;
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| self.error(at, format!("cannot read {}: {e}", path.display())))?;
+        let camera_file: file::CameraFile = toml::from_str(&text).map_err(|e| {
+            let (line, column) = e
+                .span()
+                .map(|s| locate::line_column(&text, s.start))
+                .map_or((None, None), |(l, c)| (Some(l), Some(c)));
+            SceneError {
+                path: path.clone(),
+                line,
+                column,
+                field: None,
+                message: e.message().trim().to_owned(),
+            }
+        })?;
+        let included = Validator {
+            text: &text,
+            path: &path,
+        };
+        if camera_file.camera.file.is_some() {
+            return Err(included.error(
+                ("camera", None, "file"),
+                "a camera file cannot name another camera file",
+            ));
+        }
+        included.camera(&camera_file.camera, water_level_m)
+    }
+
     fn camera(&self, t: &file::CameraTable, water_level_m: f64) -> Result<CameraSpec, SceneError> {
-        let position_m = self.vector(("camera", None, "position_m"), t.position_m)?;
-        let look_at_m = self.vector(("camera", None, "look_at_m"), t.look_at_m)?;
+        let at = |key| ("camera", None, key);
+        let position = t
+            .position_m
+            .ok_or_else(|| self.error(at("position_m"), "is required"))?;
+        let position_m = self.vector(at("position_m"), position)?;
+        if position_m.z <= water_level_m {
+            return Err(self.error(
+                at("position_m"),
+                format!(
+                    "the camera (z = {} m) must be above the water level (water.level_m = {} m): underwater views are not supported",
+                    position_m.z, water_level_m
+                ),
+            ));
+        }
+        let calibrated_keys = [
+            ("yaw_deg", t.yaw_deg.is_some()),
+            ("pitch_deg", t.pitch_deg.is_some()),
+            ("roll_deg", t.roll_deg.is_some()),
+            ("focal_px", t.focal_px.is_some()),
+            ("principal_point_px", t.principal_point_px.is_some()),
+            ("k1", t.k1.is_some()),
+            ("image_size_px", t.image_size_px.is_some()),
+        ];
+        let calibrated = calibrated_keys.iter().find(|(_, g)| *g);
+        if let Some((key, _)) = calibrated {
+            for (other, given) in [
+                ("look_at_m", t.look_at_m.is_some()),
+                ("up", t.up.is_some()),
+                ("fov_y_deg", t.fov_y_deg.is_some()),
+            ] {
+                if given {
+                    return Err(self.error(
+                        at(other),
+                        format!("belongs to the look-at form, but {key} is of the calibrated form; use one form"),
+                    ));
+                }
+            }
+            return self
+                .calibrated_camera(t, position_m)
+                .map(CameraSpec::Calibrated);
+        }
+        let look_at = t.look_at_m.ok_or_else(|| {
+            self.error(
+                at("look_at_m"),
+                "is required (or give the calibrated form: yaw_deg, pitch_deg, roll_deg, focal_px, principal_point_px, k1, image_size_px; or file)",
+            )
+        })?;
+        let look_at_m = self.vector(("camera", None, "look_at_m"), look_at)?;
         let up = self.vector(("camera", None, "up"), t.up.unwrap_or([0.0, 0.0, 1.0]))?;
         let fov_y_deg = t.fov_y_deg.unwrap_or(45.0);
         if !(fov_y_deg > 0.0 && fov_y_deg <= 179.0) {
             return Err(self.error(
                 ("camera", None, "fov_y_deg"),
                 format!("must lie in (0, 179], got {fov_y_deg}"),
-            ));
-        }
-        if position_m.z <= water_level_m {
-            return Err(self.error(
-                ("camera", None, "position_m"),
-                format!(
-                    "the camera (z = {} m) must be above the water level (water.level_m = {} m): underwater views are not supported",
-                    position_m.z, water_level_m
-                ),
             ));
         }
         let forward = look_at_m - position_m;
@@ -402,12 +539,76 @@ impl Validator<'_> {
                 "is parallel to the viewing direction (or zero)",
             ));
         }
-        Ok(CameraSpec {
+        Ok(CameraSpec::LookAt(LookAtCamera {
             position_m,
             look_at_m,
             up,
             fov_y_deg,
-        })
+        }))
+    }
+
+    /// The calibrated form; every one of its fields is required.
+    fn calibrated_camera(
+        &self,
+        t: &file::CameraTable,
+        position_m: DVec3,
+    ) -> Result<CameraParameters, SceneError> {
+        let at = |key| ("camera", None, key);
+        let required = |key: &'static str, v: Option<f64>| {
+            v.ok_or_else(|| self.error(at(key), "is required by the calibrated form"))
+                .and_then(|v| self.finite(at(key), v))
+        };
+        let yaw_deg = required("yaw_deg", t.yaw_deg)?;
+        let pitch_deg = self.in_range(
+            at("pitch_deg"),
+            required("pitch_deg", t.pitch_deg)?,
+            -90.0,
+            90.0,
+        )?;
+        let roll_deg = required("roll_deg", t.roll_deg)?;
+        let focal_px = required("focal_px", t.focal_px)?;
+        if focal_px <= 0.0 {
+            return Err(self.error(at("focal_px"), format!("must be positive, got {focal_px}")));
+        }
+        let [cx, cy] = t.principal_point_px.ok_or_else(|| {
+            self.error(
+                at("principal_point_px"),
+                "is required by the calibrated form",
+            )
+        })?;
+        let cx = self.finite(at("principal_point_px"), cx)?;
+        let cy = self.finite(at("principal_point_px"), cy)?;
+        let k1 = required("k1", t.k1)?;
+        let [width, height] = t.image_size_px.ok_or_else(|| {
+            self.error(
+                at("image_size_px"),
+                "is required by the calibrated form: the photo size the camera was calibrated at",
+            )
+        })?;
+        let parameters = CameraParameters {
+            position_m,
+            camera_from_site: YawPitchRoll {
+                yaw_deg,
+                pitch_deg,
+                roll_deg,
+            }
+            .camera_from_site(),
+            focal_px,
+            principal_point_px: DVec2::new(cx, cy),
+            lens: RadialK1 { k1 },
+            width,
+            height,
+        };
+        PinholeCamera::from_parameters(&parameters).map_err(|e| {
+            let key = match e {
+                CameraError::ImageSize(..) | CameraError::TooManyPixels(..) => "image_size_px",
+                CameraError::FocalLength(_) => "focal_px",
+                CameraError::PrincipalPoint(..) => "principal_point_px",
+                _ => "k1",
+            };
+            self.error(at(key), e.to_string())
+        })?;
+        Ok(parameters)
     }
 
     fn sun(&self, t: file::SunTable) -> Result<SunSpec, SceneError> {
