@@ -58,10 +58,12 @@ fn points(
 ) -> Vec<ControlPoint> {
     let mut rng = Pcg64Mcg::seed_from_u64(seed);
     let mut out = Vec::new();
+    let (w, h) = (camera.width() as f64, camera.height() as f64);
+    let border = w / 40.0;
     while out.len() < n {
         let pixel = DVec2::new(
-            rng.random_range(40.0..WIDTH as f64 - 40.0),
-            rng.random_range(40.0..HEIGHT as f64 - 40.0),
+            rng.random_range(border..w - border),
+            rng.random_range(border..h - border),
         );
         let d = camera.ray_direction(pixel);
         let site = if flat {
@@ -344,4 +346,300 @@ fn non_finite_input_is_refused() {
     pts[3].site_m.z = f64::NAN;
     let err = calibrate(&pts, WIDTH, HEIGHT, &CalibrationOptions::default()).unwrap_err();
     assert!(err.to_string().contains("P4"), "{err}");
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("calibrate-tests")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn write_csv(path: &std::path::Path, points: &[ControlPoint]) {
+    let mut text = String::from("# surveyed control points\nname,x,y,z,u,v\n");
+    for p in points {
+        text += &format!(
+            "{},{:?},{:?},{:?},{:?},{:?}\n",
+            p.name, p.site_m.x, p.site_m.y, p.site_m.z, p.pixel.x, p.pixel.y
+        );
+    }
+    std::fs::write(path, text).unwrap();
+}
+
+mod csv {
+    use aquatint::load::control_points::parse_control_points;
+    use std::path::Path;
+
+    fn parse(text: &str) -> Result<Vec<aquatint::camera::calibrate::ControlPoint>, String> {
+        parse_control_points(Path::new("site/control.csv"), text.as_bytes().to_vec())
+            .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn a_good_file_is_read_in_order_with_comments_and_any_column_order() {
+        let pts =
+            parse("# header next\n\nName, u, v, x, y, z\nA,10.5,20,1,2,3\r\n# note\nB,1,2,4,5,6\n")
+                .unwrap();
+        assert_eq!(pts.len(), 2);
+        assert_eq!(pts[0].name, "A");
+        assert_eq!(pts[0].site_m.to_array(), [1.0, 2.0, 3.0]);
+        assert_eq!(pts[0].pixel.to_array(), [10.5, 20.0]);
+        assert_eq!(pts[1].site_m.to_array(), [4.0, 5.0, 6.0]);
+    }
+
+    #[test]
+    fn errors_name_the_file_and_the_line() {
+        let header = "name,x,y,z,u,v\n";
+        let e = parse(&format!("{header}A,1,2,3,4,5\n\nB,1,2,x3,4,5\n")).unwrap_err();
+        assert!(e.starts_with("site/control.csv: line 4: "), "{e}");
+        assert!(e.contains("z of B") && e.contains("x3"), "{e}");
+        let e = parse(&format!("{header}A,1,2,3,4,5\nA,1,2,3,4,6\n")).unwrap_err();
+        assert!(
+            e.starts_with("site/control.csv: line 3: ") && e.contains("line 2"),
+            "{e}"
+        );
+        let e = parse(&format!("{header}A,1,2,NaN,4,5\n")).unwrap_err();
+        assert!(
+            e.starts_with("site/control.csv: line 2: ") && e.contains("finite"),
+            "{e}"
+        );
+        let e = parse(&format!("{header}A,1,2,3,inf,5\n")).unwrap_err();
+        assert!(e.contains("line 2") && e.contains("finite"), "{e}");
+        let e = parse(&format!("{header}A,1,2,3,4\n")).unwrap_err();
+        assert!(
+            e.starts_with("site/control.csv: line 2: 5 comma-separated"),
+            "{e}"
+        );
+        let e = parse("name,x,y,z,u,w\nA,1,2,3,4,5\n").unwrap_err();
+        assert!(
+            e.starts_with("site/control.csv: line 1: ") && e.contains("\"v\""),
+            "{e}"
+        );
+        let e = parse(&format!("{header},1,2,3,4,5\n")).unwrap_err();
+        assert!(e.contains("line 2") && e.contains("empty"), "{e}");
+        let e = parse("").unwrap_err();
+        assert!(
+            e.starts_with("site/control.csv: ") && e.contains("empty"),
+            "{e}"
+        );
+        let e = parse(header).unwrap_err();
+        assert!(e.contains("no control points"), "{e}");
+    }
+}
+
+const PHOTO_W: u32 = 320;
+const PHOTO_H: u32 = 240;
+
+/// A small photo's camera: 300 px focal length (a 56° horizontal view), barrel distortion.
+fn photo_truth() -> PinholeCamera {
+    PinholeCamera::from_parameters(&CameraParameters {
+        position_m: DVec3::new(2_000.0, 5_000.0, 6.0),
+        camera_from_site: YawPitchRoll {
+            yaw_deg: -20.0,
+            pitch_deg: 4.0,
+            roll_deg: 0.5,
+        }
+        .camera_from_site(),
+        focal_px: 300.0,
+        principal_point_px: DVec2::new(160.0, 120.0),
+        lens: RadialK1 { k1: -0.12 },
+        width: PHOTO_W,
+        height: PHOTO_H,
+    })
+    .unwrap()
+}
+
+/// Runs `aquatint calibrate` on a generated photo and control points; returns the folder,
+/// the points and the parsed JSON.
+fn calibrate_on_the_command_line(
+    name: &str,
+) -> (std::path::PathBuf, Vec<ControlPoint>, serde_json::Value) {
+    let dir = scratch(name);
+    let photo = dir.join("photo.png");
+    image::RgbImage::from_pixel(PHOTO_W, PHOTO_H, image::Rgb([90, 120, 160]))
+        .save(&photo)
+        .unwrap();
+    let camera = photo_truth();
+    let pts = points(&camera, 24, 0.3, 17, false);
+    write_csv(&dir.join("control.csv"), &pts);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_aquatint"))
+        .current_dir(&dir)
+        .args([
+            "calibrate",
+            "--photo",
+            "photo.png",
+            "--points",
+            "control.csv",
+            "--json",
+            "-o",
+            "camera.toml",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    (dir, pts, json)
+}
+
+#[test]
+fn the_command_line_calibrates_a_photo_and_writes_the_camera() {
+    let (dir, pts, json) = calibrate_on_the_command_line("cli");
+    for key in [
+        "focal_px",
+        "principal_point_px",
+        "position_m",
+        "k1",
+        "rms_px",
+        "max_px",
+        "residuals_px",
+        "flagged",
+    ] {
+        assert!(json.get(key).is_some(), "missing {key} in {json}");
+    }
+    let focal = json["focal_px"].as_f64().unwrap();
+    assert!((focal / 300.0 - 1.0).abs() < 0.005, "focal {focal}");
+    let residuals = json["residuals_px"].as_array().unwrap();
+    assert_eq!(residuals.len(), pts.len());
+    assert!(json["flagged"].as_array().unwrap().is_empty());
+    let k1 = json["k1"].as_f64().unwrap();
+    assert!((k1 + 0.12).abs() < 0.02, "k1 {k1}");
+    let rms = json["rms_px"].as_f64().unwrap();
+    let max = json["max_px"].as_f64().unwrap();
+    let worst = residuals
+        .iter()
+        .map(|r| r.as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert_eq!(worst, max);
+    assert!(rms < 1.0 && rms <= max);
+    let position: Vec<f64> = json["position_m"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert!((DVec3::from_slice(&position) - photo_truth().position_site()).length() < 0.5);
+    // Only the camera file beside the inputs: the temporary was renamed.
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["camera.toml", "control.csv", "photo.png"]);
+    // The table, without --json, lists each point and the summary.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_aquatint"))
+        .current_dir(&dir)
+        .args([
+            "calibrate",
+            "--photo",
+            "photo.png",
+            "--points",
+            "control.csv",
+            "-o",
+            "camera2.toml",
+        ])
+        .output()
+        .unwrap();
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        table.contains("P1 ") && table.contains("P24 ") && table.contains("RMS"),
+        "{table}"
+    );
+}
+
+#[test]
+fn the_command_line_reports_a_bad_line_and_writes_nothing() {
+    let dir = scratch("cli-bad");
+    image::RgbImage::new(64, 48)
+        .save(dir.join("photo.png"))
+        .unwrap();
+    std::fs::write(
+        dir.join("control.csv"),
+        "name,x,y,z,u,v\nA,1,2,3,4,5\nB,1,2,3,4\n",
+    )
+    .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_aquatint"))
+        .current_dir(&dir)
+        .args([
+            "calibrate",
+            "--photo",
+            "photo.png",
+            "--points",
+            "control.csv",
+            "-o",
+            "camera.toml",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("control.csv: line 3"), "{stderr}");
+    assert!(!dir.join("camera.toml").exists());
+}
+
+#[test]
+fn the_written_camera_drops_into_a_scene_and_projects_onto_the_clicks() {
+    let (dir, pts, json) = calibrate_on_the_command_line("scene");
+    std::fs::write(
+        dir.join("scene.toml"),
+        "[output]\nsamples_per_pixel = 1\n\n[camera]\nfile = \"camera.toml\"\n",
+    )
+    .unwrap();
+    let scene = aquatint::scene::load_scene(&dir.join("scene.toml")).unwrap();
+    // The output size defaults to the calibration's.
+    assert_eq!(
+        (scene.output.width, scene.output.height),
+        (PHOTO_W, PHOTO_H)
+    );
+    let settings = aquatint::render::RenderSettings::from_scene(&scene);
+    let prepared = aquatint::render::prepare(&scene, &settings).unwrap();
+    let camera = prepared.photo_camera;
+    assert_eq!(camera.k1(), json["k1"].as_f64().unwrap());
+    for (p, r) in pts.iter().zip(json["residuals_px"].as_array().unwrap()) {
+        let (q, _) = camera.project(p.site_m).unwrap();
+        let distance = (q - p.pixel).length();
+        assert!(
+            (distance - r.as_f64().unwrap()).abs() < 1e-6,
+            "{}: {distance} px from its click, the report said {r}",
+            p.name
+        );
+    }
+    // It renders, at the photo's size, through the lens warp.
+    let image = aquatint::render::render(&prepared, &settings, &|| {});
+    assert_eq!((image.width, image.height), (PHOTO_W, PHOTO_H));
+    assert!(prepared.camera.is_linear() && !camera.is_linear());
+    // Barrel distortion: the undistorted cover is the larger image.
+    assert!(prepared.camera.width() > PHOTO_W && prepared.camera.height() > PHOTO_H);
+    assert!(
+        image
+            .pixels
+            .iter()
+            .all(|p| p.iter().all(|v| v.is_finite() && *v >= 0.0))
+    );
+    // At twice the size the intrinsics scale: the same point lands at twice the pixel.
+    let double = aquatint::render::RenderSettings {
+        width: 2 * PHOTO_W,
+        height: 2 * PHOTO_H,
+        ..settings
+    };
+    let prepared2 = aquatint::render::prepare(&scene, &double).unwrap();
+    let (q1, _) = camera.project(pts[0].site_m).unwrap();
+    let (q2, _) = prepared2.photo_camera.project(pts[0].site_m).unwrap();
+    assert!((q2 - 2.0 * q1).length() < 1e-9);
+    // Another aspect ratio is refused, naming the scene.
+    let stretched = aquatint::render::RenderSettings {
+        width: PHOTO_W,
+        height: PHOTO_W,
+        ..settings
+    };
+    let err = aquatint::render::prepare(&scene, &stretched)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("scene.toml") && err.contains("aspect ratio"),
+        "{err}"
+    );
 }

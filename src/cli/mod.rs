@@ -1,6 +1,7 @@
 //! Command-line interface: argument parsing (clap), progress bars, messages, exit codes.
 //! No rendering logic lives here; it calls the library's stages in order.
 
+mod calibrate;
 mod depthmap;
 mod diff;
 mod radiance;
@@ -34,6 +35,9 @@ enum Command {
     Validate(validate::ValidateArgs),
     /// Compare two images (PNG or EXR): metrics, heat map, exit code 0 pass, 1 fail, 2 error.
     Diff(Box<diff::DiffArgs>),
+    /// The camera of a photo from surveyed control points: residual report and a [camera]
+    /// block for the scene.
+    Calibrate(Box<calibrate::CalibrateArgs>),
 }
 
 /// Parses the command line, runs the command, and maps failure to exit code 1 (clap itself
@@ -47,6 +51,7 @@ pub fn main() -> ExitCode {
         Command::Depthmap(args) => depthmap::run(*args),
         Command::Radiance(args) => radiance::run(*args),
         Command::Validate(args) => validate::run_command(args),
+        Command::Calibrate(args) => calibrate::run(*args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

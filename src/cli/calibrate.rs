@@ -1,0 +1,302 @@
+//! `aquatint calibrate --photo P --points control.csv [--focal-mm F --sensor-width-mm W]
+//! [--json] -o camera.toml`: the camera of a photo from surveyed control points, with a
+//! residual report, written as a `[camera]` block a scene can include
+//! (`[camera] file = "camera.toml"`). docs/calibration.md explains the method and the
+//! report.
+
+use aquatint::camera::calibrate::{
+    Calibration, CalibrationOptions, ControlPoint, FocalLength, Method, calibrate,
+};
+use aquatint::load::load_control_points;
+use aquatint::output::write_atomically;
+use clap::Args;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+#[derive(Args, Debug)]
+pub struct CalibrateArgs {
+    /// The photo (PNG or JPEG). Its size fixes the image frame of the control points.
+    #[arg(long)]
+    photo: PathBuf,
+    /// Control points: CSV with the header name,x,y,z,u,v (site metres; pixels from the
+    /// photo's top-left corner, x right, y down).
+    #[arg(long)]
+    points: PathBuf,
+    /// The lens's focal length in mm, with --sensor-width-mm: held fixed, and the pose
+    /// alone is solved (4 points suffice, coplanar or not).
+    #[arg(long, value_name = "F", requires = "sensor_width_mm")]
+    focal_mm: Option<f64>,
+    /// The sensor's width in mm (the long side, for a landscape photo), for --focal-mm.
+    #[arg(long, value_name = "W", requires = "focal_mm")]
+    sensor_width_mm: Option<f64>,
+    /// The 35 mm-equivalent focal length instead (defined on the diagonal, 43.27 mm): held
+    /// fixed like --focal-mm.
+    #[arg(long, value_name = "F35", conflicts_with = "focal_mm")]
+    focal_35mm: Option<f64>,
+    /// Fit the principal point too (it otherwise stays at the image centre). Needs points
+    /// spread over the frame and in depth.
+    #[arg(long)]
+    refine_principal_point: bool,
+    /// Hold k1 at 0 (no radial distortion).
+    #[arg(long)]
+    no_k1: bool,
+    /// A point whose leave-one-out error exceeds this (and 5σ of the others) is flagged as
+    /// mis-clicked and left out [px].
+    #[arg(long, value_name = "PX", default_value_t = 3.0)]
+    outlier_px: f64,
+    /// Print the result as JSON on stdout instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Where to write the [camera] block (TOML).
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+/// The photo's size in pixels, as displayed.
+///
+/// TODO(photo): until src/load/photo.rs (the oriented photo with its EXIF) lands, this reads
+/// the stored size only, so a photo with an EXIF orientation of 5–8 (rotated by 90°) gets
+/// its width and height swapped, and no EXIF focal length is offered. Swap this function for
+/// the photo loader's size and focal length.
+fn photo_size_and_focal(path: &Path) -> anyhow::Result<((u32, u32), Option<f64>)> {
+    let size = image::ImageReader::open(path)
+        .map_err(|e| anyhow::anyhow!("{}: cannot open the photo: {e}", path.display()))?
+        .with_guessed_format()
+        .map_err(|e| anyhow::anyhow!("{}: cannot read the photo: {e}", path.display()))?
+        .into_dimensions()
+        .map_err(|e| anyhow::anyhow!("{}: cannot read the photo's size: {e}", path.display()))?;
+    Ok((size, None))
+}
+
+pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
+    let ((width, height), exif_focal_px) = photo_size_and_focal(&args.photo)?;
+    let points = load_control_points(&args.points)?;
+    let positive = |name: &str, v: f64| {
+        anyhow::ensure!(
+            v.is_finite() && v > 0.0,
+            "{name} {v}: must be a positive number"
+        );
+        Ok(v)
+    };
+    let focal = if let (Some(f), Some(w)) = (args.focal_mm, args.sensor_width_mm) {
+        // f_px = f_mm · W_px / sensor width (ecosystem.md §7).
+        FocalLength::Known(
+            positive("--focal-mm", f)? * width as f64 / positive("--sensor-width-mm", w)?,
+        )
+    } else if let Some(f35) = args.focal_35mm {
+        // The 35 mm equivalent is defined on the diagonal: 43.27 mm ↔ hypot(W, H) px.
+        FocalLength::Known(
+            positive("--focal-35mm", f35)? * (width as f64).hypot(height as f64) / 43.27,
+        )
+    } else if let Some(f) = exif_focal_px {
+        FocalLength::Guess(f)
+    } else {
+        FocalLength::Unknown
+    };
+    anyhow::ensure!(
+        args.outlier_px.is_finite() && args.outlier_px > 0.0,
+        "--outlier-px {}: must be a positive number of pixels",
+        args.outlier_px
+    );
+    let options = CalibrationOptions {
+        focal,
+        refine_principal_point: args.refine_principal_point,
+        refine_k1: !args.no_k1,
+        outlier_threshold_px: args.outlier_px,
+    };
+    let cal = calibrate(&points, width, height, &options)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.points.display()))?;
+    let toml = camera_toml(&cal, &points, &args.photo, &args.points);
+    write_atomically(&args.output, |w| {
+        w.write_all(toml.as_bytes()).map_err(|e| e.to_string())
+    })?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json_report(&cal, &points))?
+        );
+    } else {
+        print!("{}", table(&cal, &points));
+        eprintln!("wrote {}", args.output.display());
+    }
+    Ok(())
+}
+
+fn flagged_names<'p>(cal: &Calibration, points: &'p [ControlPoint]) -> Vec<&'p str> {
+    cal.flagged
+        .iter()
+        .map(|f| points[f.index].name.as_str())
+        .collect()
+}
+
+fn method_name(cal: &Calibration) -> String {
+    match cal.method {
+        Method::Dlt { initial_focal_px } => {
+            format!(
+                "normalised DLT (initial focal {initial_focal_px:.1} px), then Levenberg-Marquardt"
+            )
+        }
+        Method::Pose { focal_px } => {
+            format!("pose for the fixed focal length {focal_px:.1} px, then Levenberg-Marquardt")
+        }
+    }
+}
+
+/// The report as text: one line per point, then the summary.
+fn table(cal: &Calibration, points: &[ControlPoint]) -> String {
+    let mut out = String::new();
+    let name_width = points
+        .iter()
+        .map(|p| p.name.len())
+        .max()
+        .unwrap_or(4)
+        .max(5);
+    out += &format!("{:<name_width$}  {:>12}  note\n", "point", "residual px");
+    for (i, (p, r)) in points.iter().zip(&cal.residuals_px).enumerate() {
+        let note = match cal.flagged.iter().find(|f| f.index == i) {
+            Some(f) => format!(
+                "FLAGGED: left out; {:.1} px from where the other points put it",
+                f.leave_one_out_px
+            ),
+            None => String::new(),
+        };
+        out += &format!("{:<name_width$}  {r:>12.3}  {note}\n", p.name);
+    }
+    let p = &cal.parameters;
+    let o = p.orientation();
+    let used = points.len() - cal.flagged.len();
+    out += &format!(
+        "\nRMS {:.3} px, worst {:.3} px over {used} of {} points; flagged: {}\n",
+        cal.rms_px,
+        cal.max_px,
+        points.len(),
+        if cal.flagged.is_empty() {
+            "none".to_owned()
+        } else {
+            flagged_names(cal, points).join(", ")
+        }
+    );
+    out += &format!("method: {}\n", method_name(cal));
+    out += &format!(
+        "position_m [{:.3}, {:.3}, {:.3}]{}\n",
+        p.position_m.x,
+        p.position_m.y,
+        p.position_m.z,
+        cal.position_sigma_m
+            .map(|s| format!("  ± [{:.3}, {:.3}, {:.3}] (1σ)", s.x, s.y, s.z))
+            .unwrap_or_default()
+    );
+    out += &format!(
+        "yaw {:.4}°, pitch {:.4}°, roll {:.4}°\n",
+        o.yaw_deg, o.pitch_deg, o.roll_deg
+    );
+    out += &format!(
+        "focal_px {:.2}{}{}\n",
+        p.focal_px,
+        cal.focal_sigma_px
+            .map(|s| format!(" ± {s:.2} (1σ)"))
+            .unwrap_or_default(),
+        if cal.refined_focal {
+            ""
+        } else {
+            " (held fixed)"
+        }
+    );
+    out += &format!(
+        "principal_point_px [{:.2}, {:.2}]{}\n",
+        p.principal_point_px.x,
+        p.principal_point_px.y,
+        if cal.refined_principal_point {
+            ""
+        } else {
+            " (held at the image centre)"
+        }
+    );
+    out += &format!(
+        "k1 {:.5}{}{}\n",
+        p.lens.k1,
+        cal.k1_sigma
+            .map(|s| format!(" ± {s:.5} (1σ)"))
+            .unwrap_or_default(),
+        if cal.refined_k1 { "" } else { " (held)" }
+    );
+    for note in &cal.notes {
+        out += &format!("note: {note}\n");
+    }
+    out
+}
+
+fn json_report(cal: &Calibration, points: &[ControlPoint]) -> serde_json::Value {
+    let p = &cal.parameters;
+    let o = p.orientation();
+    serde_json::json!({
+        "focal_px": p.focal_px,
+        "principal_point_px": [p.principal_point_px.x, p.principal_point_px.y],
+        "position_m": [p.position_m.x, p.position_m.y, p.position_m.z],
+        "k1": p.lens.k1,
+        "rms_px": cal.rms_px,
+        "max_px": cal.max_px,
+        "residuals_px": cal.residuals_px,
+        "flagged": flagged_names(cal, points),
+        "names": points.iter().map(|p| p.name.as_str()).collect::<Vec<_>>(),
+        "yaw_deg": o.yaw_deg,
+        "pitch_deg": o.pitch_deg,
+        "roll_deg": o.roll_deg,
+        "image_size_px": [p.width, p.height],
+        "method": method_name(cal),
+        "refined": {
+            "focal": cal.refined_focal,
+            "principal_point": cal.refined_principal_point,
+            "k1": cal.refined_k1,
+        },
+        "sigma": {
+            "position_m": cal.position_sigma_m.map(|s| [s.x, s.y, s.z]),
+            "focal_px": cal.focal_sigma_px,
+            "k1": cal.k1_sigma,
+        },
+        "flagged_leave_one_out_px": cal.flagged.iter().map(|f| f.leave_one_out_px).collect::<Vec<_>>(),
+        "notes": cal.notes,
+    })
+}
+
+/// The `[camera]` block, every number written in Rust's shortest round-trip form so the
+/// scene reads back exactly the fitted values.
+fn camera_toml(cal: &Calibration, points: &[ControlPoint], photo: &Path, csv: &Path) -> String {
+    let p = &cal.parameters;
+    let o = p.orientation();
+    let flagged = flagged_names(cal, points);
+    let mut out = String::new();
+    out += &format!(
+        "# Written by aquatint calibrate from {} ({} control points{}) for {} ({}×{} px).\n",
+        csv.display(),
+        points.len(),
+        if flagged.is_empty() {
+            String::new()
+        } else {
+            format!(", flagged and left out: {}", flagged.join(", "))
+        },
+        photo.display(),
+        p.width,
+        p.height
+    );
+    out += &format!(
+        "# RMS residual {:.3} px, worst {:.3} px. yaw: bearing of the view clockwise from north;\n# pitch: above the horizontal; roll: clockwise about the view as seen from behind\n# (docs/calibration.md).\n",
+        cal.rms_px, cal.max_px
+    );
+    out += "[camera]\n";
+    out += &format!(
+        "position_m = [{:?}, {:?}, {:?}]\n",
+        p.position_m.x, p.position_m.y, p.position_m.z
+    );
+    out += &format!("yaw_deg = {:?}\n", o.yaw_deg);
+    out += &format!("pitch_deg = {:?}\n", o.pitch_deg);
+    out += &format!("roll_deg = {:?}\n", o.roll_deg);
+    out += &format!("focal_px = {:?}\n", p.focal_px);
+    out += &format!(
+        "principal_point_px = [{:?}, {:?}]\n",
+        p.principal_point_px.x, p.principal_point_px.y
+    );
+    out += &format!("k1 = {:?}\n", p.lens.k1);
+    out += &format!("image_size_px = [{}, {}]\n", p.width, p.height);
+    out
+}
