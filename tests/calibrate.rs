@@ -643,3 +643,229 @@ fn the_written_camera_drops_into_a_scene_and_projects_onto_the_clicks() {
         "{err}"
     );
 }
+
+/// The luminance-like sum of an HDR pixel.
+fn brightness(p: [f32; 3]) -> f64 {
+    p.iter().map(|&v| v as f64).sum()
+}
+
+#[test]
+fn a_distorted_render_puts_a_marker_where_the_lens_projects_it() {
+    // A black 2 m square against the sky near the top-left corner, where k1 = −0.12 moves
+    // points by ≈ 4 px: the dark blob's centroid must sit at the distorted projection of
+    // the square's centre, not at the linear one.
+    let dir = scratch("marker");
+    let camera = photo_truth();
+    let p = camera.parameters();
+    let o = p.orientation();
+    let target = DVec2::new(50.0, 40.0);
+    let d = camera.ray_direction(target);
+    let centre = camera.position_site() + d * 60.0;
+    let right = p.camera_from_site.row(0);
+    let down = p.camera_from_site.row(1);
+    let corner = |a: f64, b: f64| centre + right * a + down * b;
+    let mut obj = String::new();
+    for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+        let v = corner(a, b);
+        obj += &format!("v {:?} {:?} {:?}\n", v.x, v.y, v.z);
+    }
+    obj += "f 1 2 3\nf 1 3 4\n";
+    std::fs::write(dir.join("marker.obj"), obj).unwrap();
+    let scene_text = format!(
+        "[output]\nsamples_per_pixel = 16\n\n[camera]\nposition_m = [{:?}, {:?}, {:?}]\nyaw_deg = {:?}\npitch_deg = {:?}\nroll_deg = {:?}\nfocal_px = {:?}\nprincipal_point_px = [{:?}, {:?}]\nk1 = {:?}\nimage_size_px = [{}, {}]\n\n[[mesh]]\npath = \"marker.obj\"\nalbedo = [0.0, 0.0, 0.0]\n",
+        p.position_m.x,
+        p.position_m.y,
+        p.position_m.z,
+        o.yaw_deg,
+        o.pitch_deg,
+        o.roll_deg,
+        p.focal_px,
+        p.principal_point_px.x,
+        p.principal_point_px.y,
+        p.lens.k1,
+        p.width,
+        p.height
+    );
+    std::fs::write(dir.join("scene.toml"), scene_text).unwrap();
+    let scene = aquatint::scene::load_scene(&dir.join("scene.toml")).unwrap();
+    let settings = aquatint::render::RenderSettings::from_scene(&scene);
+    let prepared = aquatint::render::prepare(&scene, &settings).unwrap();
+    let image = aquatint::render::render(&prepared, &settings, &|| {});
+    let (expected, _) = camera.project(centre).unwrap();
+    let linear = PinholeCamera::from_parameters(&CameraParameters {
+        lens: RadialK1::NONE,
+        ..p
+    })
+    .unwrap()
+    .project(centre)
+    .unwrap()
+    .0;
+    assert!((expected - target).length() < 1e-6);
+    assert!(
+        (linear - expected).length() > 3.0,
+        "the lens must move the marker visibly"
+    );
+    // Darkness-weighted centroid in a window around the marker: w = 1 − L / L_sky, with
+    // L_sky the median of the pixel's row in the window (the sky varies with elevation; the
+    // marker covers a quarter of a row at most).
+    let (x0, y0) = (30u32, 20u32);
+    let (mut sum, mut weight) = (DVec2::ZERO, 0.0);
+    let mut rows = Vec::new();
+    for y in y0..y0 + 40 {
+        let mut row: Vec<f64> = (x0..x0 + 40).map(|x| brightness(image.at(x, y))).collect();
+        let values = row.clone();
+        row.sort_by(f64::total_cmp);
+        let sky = row[20];
+        let mut text = String::new();
+        for (x, l) in (x0..x0 + 40).zip(values) {
+            let w = (1.0 - l / sky).max(0.0);
+            // Ignore the sky's own variation along the row.
+            let w = if w > 0.05 { w } else { 0.0 };
+            text.push(if w > 0.5 {
+                '#'
+            } else if w > 0.0 {
+                '+'
+            } else {
+                '.'
+            });
+            sum += DVec2::new(x as f64 + 0.5, y as f64 + 0.5) * w;
+            weight += w;
+        }
+        rows.push(text);
+    }
+    let centroid = sum / weight;
+    eprintln!(
+        "marker centroid {centroid}, distorted projection {expected} ({:.3} px off), linear projection {linear} ({:.3} px off)",
+        (centroid - expected).length(),
+        (centroid - linear).length()
+    );
+    // The marker is 2 m at 60 m, 10 px across: ~100 px of darkness.
+    assert!(
+        weight > 60.0 && weight < 150.0,
+        "dark weight {weight}:\n{}",
+        rows.join("\n")
+    );
+    assert!(
+        (centroid - expected).length() < 0.5,
+        "marker at {centroid}, the lens projects it to {expected} (linear: {linear})"
+    );
+}
+
+mod scene_camera {
+    use aquatint::scene::{CameraSpec, load_scene, parse_scene};
+    use std::path::Path;
+
+    const CALIBRATED: &str = "[camera]\nposition_m = [10.0, 20.0, 5.0]\nyaw_deg = 45.0\npitch_deg = -3.0\nroll_deg = 0.25\nfocal_px = 1000.0\nprincipal_point_px = [640.5, 359.0]\nk1 = -0.05\nimage_size_px = [1280, 720]\n";
+
+    fn parse(text: &str) -> Result<aquatint::scene::Scene, String> {
+        parse_scene(text, Path::new("/sites/bay/scene.toml")).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn the_calibrated_form_is_read_exactly() {
+        let scene = parse(CALIBRATED).unwrap();
+        let CameraSpec::Calibrated(p) = scene.camera else {
+            panic!("expected the calibrated form");
+        };
+        assert_eq!(p.focal_px, 1000.0);
+        assert_eq!(p.principal_point_px.to_array(), [640.5, 359.0]);
+        assert_eq!(p.lens.k1, -0.05);
+        assert_eq!((p.width, p.height), (1280, 720));
+        let o = p.orientation();
+        assert!((o.yaw_deg - 45.0).abs() < 1e-12 && (o.pitch_deg + 3.0).abs() < 1e-12);
+        assert!((o.roll_deg - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn errors_name_the_file_line_and_field() {
+        let e = parse(&CALIBRATED.replace("focal_px = 1000.0\n", "")).unwrap_err();
+        assert!(
+            e.contains("/sites/bay/scene.toml") && e.contains("camera.focal_px"),
+            "{e}"
+        );
+        assert!(e.contains("required"), "{e}");
+        let e = parse(&CALIBRATED.replace("k1 = -0.05", "k1 = -3.0")).unwrap_err();
+        assert!(
+            e.starts_with("/sites/bay/scene.toml:8:")
+                && e.contains("camera.k1")
+                && e.contains("folds"),
+            "{e}"
+        );
+        let e = parse(&format!("{CALIBRATED}fov_y_deg = 40.0\n")).unwrap_err();
+        assert!(
+            e.contains("camera.fov_y_deg") && e.contains("one form"),
+            "{e}"
+        );
+        let e = parse(&CALIBRATED.replace("pitch_deg = -3.0", "pitch_deg = 95.0")).unwrap_err();
+        assert!(e.contains("camera.pitch_deg"), "{e}");
+        // [output] of another shape than the calibration is refused.
+        let e = parse(&format!(
+            "[output]\nwidth = 1000\nheight = 1000\n\n{CALIBRATED}"
+        ))
+        .unwrap_err();
+        assert!(
+            e.contains("output.width") && e.contains("aspect ratio"),
+            "{e}"
+        );
+        // The same shape is scaled: accepted.
+        let scene = parse(&format!(
+            "[output]\nwidth = 640\nheight = 360\n\n{CALIBRATED}"
+        ))
+        .unwrap();
+        assert_eq!(scene.output.width, 640);
+    }
+
+    #[test]
+    fn a_camera_file_is_read_relative_to_the_scene_and_its_errors_name_it() {
+        let dir = super::scratch("camera-file");
+        std::fs::create_dir_all(dir.join("cal")).unwrap();
+        std::fs::write(dir.join("cal/camera.toml"), CALIBRATED).unwrap();
+        std::fs::write(
+            dir.join("scene.toml"),
+            "[camera]\nfile = \"cal/camera.toml\"\n",
+        )
+        .unwrap();
+        let scene = load_scene(&dir.join("scene.toml")).unwrap();
+        assert!(matches!(scene.camera, CameraSpec::Calibrated(_)));
+        assert_eq!((scene.output.width, scene.output.height), (1280, 720));
+        // An error inside the camera file names that file, its line and the field.
+        std::fs::write(
+            dir.join("cal/camera.toml"),
+            CALIBRATED.replace("focal_px = 1000.0", "focal_px = -1.0"),
+        )
+        .unwrap();
+        let e = load_scene(&dir.join("scene.toml")).unwrap_err().to_string();
+        assert!(
+            e.contains("cal/camera.toml:6:") && e.contains("camera.focal_px"),
+            "{e}"
+        );
+        std::fs::write(
+            dir.join("cal/camera.toml"),
+            format!("{CALIBRATED}zoom = 2\n"),
+        )
+        .unwrap();
+        let e = load_scene(&dir.join("scene.toml")).unwrap_err().to_string();
+        assert!(
+            e.contains("cal/camera.toml:10") && e.contains("zoom"),
+            "{e}"
+        );
+        // A missing file names the scene's field; fields beside `file` are refused.
+        std::fs::write(
+            dir.join("scene.toml"),
+            "[camera]\nfile = \"nowhere.toml\"\n",
+        )
+        .unwrap();
+        let e = load_scene(&dir.join("scene.toml")).unwrap_err().to_string();
+        assert!(
+            e.contains("scene.toml:2") && e.contains("camera.file") && e.contains("nowhere.toml"),
+            "{e}"
+        );
+        std::fs::write(
+            dir.join("scene.toml"),
+            "[camera]\nfile = \"cal/camera.toml\"\nfocal_px = 3.0\n",
+        )
+        .unwrap();
+        let e = load_scene(&dir.join("scene.toml")).unwrap_err().to_string();
+        assert!(e.contains("camera.focal_px") && e.contains("file"), "{e}");
+    }
+}
