@@ -160,7 +160,9 @@ fn table(cal: &Calibration, points: &[ControlPoint]) -> String {
             ),
             None => String::new(),
         };
-        out += &format!("{:<name_width$}  {r:>12.3}  {note}\n", p.name);
+        let line = format!("{:<name_width$}  {r:>12.3}  {note}", p.name);
+        out += line.trim_end();
+        out += "\n";
     }
     let p = &cal.parameters;
     let o = p.orientation();

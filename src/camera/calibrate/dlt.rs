@@ -44,7 +44,8 @@ pub fn dlt(site: &[DVec3], pixels: &[DVec2]) -> Option<Projection> {
         .collect();
     let (values, vectors) = symmetric_eigen(&Square::gram(12, rows.iter().map(|r| r.as_slice())));
     // A unique null direction: the second-smallest eigenvalue clearly above the smallest.
-    if !(values[1] > 1e-10 * values[11].max(1e-300)) {
+    let separated = values[1] > 1e-10 * values[11].max(1e-300);
+    if !separated {
         return None;
     }
     let p = &vectors[0];

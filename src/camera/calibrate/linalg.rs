@@ -162,8 +162,8 @@ pub fn inverse(m: &Square) -> Option<Square> {
         let mut e = vec![0.0; n];
         e[j] = 1.0;
         let col = solve(m, &e)?;
-        for i in 0..n {
-            *inv.at_mut(i, j) = col[i];
+        for (i, v) in col.into_iter().enumerate() {
+            *inv.at_mut(i, j) = v;
         }
     }
     Some(inv)

@@ -27,7 +27,7 @@ pub fn decompose(p: &Projection) -> Option<Decomposed> {
     let mut m = left_block(p);
     let mut p4 = DVec3::new(p[0].w, p[1].w, p[2].w);
     let det = m.determinant();
-    if !(det.abs() > 0.0) || !det.is_finite() {
+    if det == 0.0 || !det.is_finite() {
         return None;
     }
     if det < 0.0 {
