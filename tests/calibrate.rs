@@ -869,3 +869,92 @@ mod scene_camera {
         assert!(e.contains("camera.focal_px") && e.contains("file"), "{e}");
     }
 }
+
+#[test]
+fn coplanar_points_on_the_command_line_need_and_use_the_focal_length() {
+    let dir = scratch("cli-coplanar");
+    image::RgbImage::new(PHOTO_W, PHOTO_H)
+        .save(dir.join("photo.png"))
+        .unwrap();
+    let camera = PinholeCamera::from_parameters(&CameraParameters {
+        lens: RadialK1::NONE,
+        camera_from_site: YawPitchRoll {
+            yaw_deg: -20.0,
+            pitch_deg: -12.0,
+            roll_deg: 0.5,
+        }
+        .camera_from_site(),
+        ..photo_truth().parameters()
+    })
+    .unwrap();
+    let pts = points(&camera, 10, 0.2, 9, true);
+    write_csv(&dir.join("control.csv"), &pts);
+    let run = |extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_aquatint"))
+            .current_dir(&dir)
+            .args([
+                "calibrate",
+                "--photo",
+                "photo.png",
+                "--points",
+                "control.csv",
+                "--json",
+                "-o",
+                "camera.toml",
+            ])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let out = run(&[]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("control.csv") && stderr.contains("one plane"),
+        "{stderr}"
+    );
+    assert!(!dir.join("camera.toml").exists());
+    // 30 mm on a 32 mm-wide sensor at 320 px is f = 30·320/32 = 300 px, the truth.
+    let out = run(&["--focal-mm", "30", "--sensor-width-mm", "32"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["focal_px"].as_f64().unwrap(), 300.0);
+    let position: Vec<f64> = json["position_m"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert!(
+        (DVec3::from_slice(&position) - camera.position_site()).length() < POSITION_TOLERANCE_M
+    );
+    // --focal-mm without the sensor width is a usage error.
+    assert!(!run(&["--focal-mm", "30"]).status.success());
+}
+
+#[test]
+fn a_distorted_render_does_not_depend_on_the_thread_count() {
+    let (dir, _, _) = calibrate_on_the_command_line("threads");
+    std::fs::write(
+        dir.join("scene.toml"),
+        "[output]\nsamples_per_pixel = 2\n\n[camera]\nfile = \"camera.toml\"\n",
+    )
+    .unwrap();
+    let scene = aquatint::scene::load_scene(&dir.join("scene.toml")).unwrap();
+    let settings = aquatint::render::RenderSettings::from_scene(&scene);
+    let prepared = aquatint::render::prepare(&scene, &settings).unwrap();
+    assert!(!prepared.photo_camera.is_linear());
+    let on = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| aquatint::render::render(&prepared, &settings, &|| {}))
+    };
+    let one = on(1);
+    assert_eq!(one.pixels, on(8).pixels);
+}
