@@ -160,6 +160,19 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         .map_err(camera_error)?;
     let mut models: Vec<Model> = Vec::with_capacity(scene.meshes.len());
     let mut warnings = Vec::new();
+    if let crate::scene::CameraSpec::Calibrated(p) = &scene.camera
+        && (p.width, p.height) != (settings.width, settings.height)
+    {
+        warnings.push(format!(
+            "{}: [camera]: calibrated at {}×{}, rendered at {}×{}: focal length and principal point scaled by {:.4}",
+            scene.source.display(),
+            p.width,
+            p.height,
+            settings.width,
+            settings.height,
+            settings.width as f64 / p.width as f64
+        ));
+    }
     for spec in &scene.meshes {
         let options = LoadOptions {
             obj_up_axis: spec.up_axis,

@@ -625,6 +625,15 @@ fn the_written_camera_drops_into_a_scene_and_projects_onto_the_clicks() {
         ..settings
     };
     let prepared2 = aquatint::render::prepare(&scene, &double).unwrap();
+    assert!(
+        prepared2
+            .warnings
+            .iter()
+            .any(|w| w.contains("scaled by 2.0000")),
+        "{:?}",
+        prepared2.warnings
+    );
+    assert!(prepared.warnings.is_empty());
     let (q1, _) = camera.project(pts[0].site_m).unwrap();
     let (q2, _) = prepared2.photo_camera.project(pts[0].site_m).unwrap();
     assert!((q2 - 2.0 * q1).length() < 1e-9);
