@@ -7,6 +7,7 @@ use crate::composite::montage::MontageLayers;
 use crate::output::exr::GBufferChannels;
 use crate::raster::gbuffer::{GSample, SurfaceKind};
 use crate::raster::sample_offsets;
+use crate::render::lens_warp::distort;
 use crate::render::{Pass, PreparedScene, RenderSettings, render_passes};
 use glam::Vec2;
 use rayon::prelude::*;
@@ -49,7 +50,8 @@ pub fn render_layers(
     settings: &RenderSettings,
     progress: &(dyn Fn() + Sync),
 ) -> LayeredRender {
-    let (width, height) = (settings.width, settings.height);
+    // The passes' pixels: the undistorted cover's when the lens has distortion.
+    let (width, height) = (prepared.camera.width(), prepared.camera.height());
     let n = width as usize * height as usize;
     let mut sums = vec![Accumulator::default(); n];
     let mut channels = GBufferChannels::new(width, height);
@@ -93,12 +95,75 @@ pub fn render_layers(
     montage.water_cover = sums.iter().map(|a| a.water_cover).collect();
     montage.model_radiance = sums.iter().map(|a| a.model).collect();
     montage.model_cover = sums.iter().map(|a| a.model_cover).collect();
+    let beauty = HdrImage {
+        width,
+        height,
+        pixels: sums.iter().map(|a| a.beauty).collect(),
+    };
+    let layers = LayeredRender {
+        beauty,
+        montage,
+        channels,
+    };
+    if prepared.photo_camera.is_linear() {
+        layers
+    } else {
+        to_photo_pixels(prepared, &layers)
+    }
+}
+
+/// The layers resampled from the undistorted cover to the photo camera's pixels: colour and
+/// coverage bilinearly in linear light (as `render` does), so that the montage's rendered
+/// share and the beauty image stay consistent; the G-buffer channels from the nearest
+/// cover pixel, since depths and normals blended across a silhouette describe no surface.
+fn to_photo_pixels(prepared: &PreparedScene, layers: &LayeredRender) -> LayeredRender {
+    let (cover, photo) = (&prepared.camera, &prepared.photo_camera);
+    let (cw, ch) = (cover.width(), cover.height());
+    let warp = |pixels: Vec<[f32; 3]>| {
+        distort(
+            &HdrImage {
+                width: cw,
+                height: ch,
+                pixels,
+            },
+            cover,
+            photo,
+        )
+        .pixels
+    };
+    let m = &layers.montage;
+    let covers = warp(
+        m.water_cover
+            .iter()
+            .zip(&m.model_cover)
+            .zip(&layers.channels.water_mask)
+            .map(|((&w, &c), &mask)| [w, c, mask])
+            .collect(),
+    );
+    let (w, h) = (photo.width(), photo.height());
+    let mut montage = MontageLayers::new(w, h);
+    montage.water_radiance = warp(m.water_radiance.clone());
+    montage.model_radiance = warp(m.model_radiance.clone());
+    montage.water_cover = covers.iter().map(|c| c[0]).collect();
+    montage.model_cover = covers.iter().map(|c| c[1]).collect();
+    let mut channels = GBufferChannels::new(w, h);
+    let shift = cover.principal_point_px() - photo.principal_point_px();
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y * w + x) as usize;
+            let centre = glam::DVec2::new(f64::from(x) + 0.5, f64::from(y) + 0.5);
+            let source = photo.undistorted_pixel(centre).unwrap_or(centre) + shift;
+            let sx = (source.x.floor().max(0.0) as u32).min(cw - 1);
+            let sy = (source.y.floor().max(0.0) as u32).min(ch - 1);
+            let j = (sy * cw + sx) as usize;
+            channels.depth_m[i] = layers.channels.depth_m[j];
+            channels.normal[i] = layers.channels.normal[j];
+            channels.water_depth_m[i] = layers.channels.water_depth_m[j];
+            channels.water_mask[i] = covers[i][2];
+        }
+    }
     LayeredRender {
-        beauty: HdrImage {
-            width,
-            height,
-            pixels: sums.iter().map(|a| a.beauty).collect(),
-        },
+        beauty: distort(&layers.beauty, cover, photo),
         montage,
         channels,
     }

@@ -16,6 +16,8 @@ pub struct CameraReport {
     pub forward: [f64; 3],
     pub focal_px: f64,
     pub principal_point_px: [f64; 2],
+    /// Radial distortion: a normalised image point x maps to x·(1 + k1·|x|²).
+    pub k1: f64,
     pub width: u32,
     pub height: u32,
 }
@@ -29,6 +31,7 @@ impl PinholeCamera {
             forward: self.camera_from_site.row(2).to_array(),
             focal_px: self.focal_px,
             principal_point_px: self.principal_point_px.to_array(),
+            k1: self.k1(),
             width: self.width,
             height: self.height,
         }

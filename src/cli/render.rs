@@ -3,7 +3,7 @@
 use super::render_outputs::{FrameFormat, read_scene_photo, render_and_write_frame, write_page};
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
-use aquatint::render::{RenderSettings, prepare, progress_total};
+use aquatint::render::{RenderSettings, prepare};
 use aquatint::scene::load_scene;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -190,7 +190,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         ProgressBar::hidden()
     } else {
         let bar = ProgressBar::with_draw_target(
-            Some(progress_total(&settings) * frame_numbers.len() as u64),
+            Some(prepared.progress_total(&settings) * frame_numbers.len() as u64),
             ProgressDrawTarget::stderr(),
         );
         bar.set_style(ProgressStyle::with_template(
