@@ -146,12 +146,43 @@ fn codes16(path: &Path) -> Vec<u16> {
     image::open(path).unwrap().to_rgb16().into_raw()
 }
 
+/// The calibrated form of the test camera, with barrel distortion.
+const DISTORTED_CAMERA: &str = "[camera]
+position_m = [0.0, 0.0, 3.0]
+yaw_deg = 0.0
+pitch_deg = -4.289153328819018
+roll_deg = 0.0
+focal_px = 65.93945806691094
+principal_point_px = [32.0, 24.0]
+k1 = -0.1
+image_size_px = [64, 48]
+";
+
 /// The invariant, for one photo depth and one output depth.
 fn untouched_pixels_are_bit_identical(photo_bits: u32, out_bits: Option<&str>) {
-    let dir = scratch("montage", &format!("identical-{photo_bits}-{out_bits:?}"));
+    untouched_pixels_are_bit_identical_with(photo_bits, out_bits, None);
+}
+
+fn untouched_pixels_are_bit_identical_with(
+    photo_bits: u32,
+    out_bits: Option<&str>,
+    camera: Option<&str>,
+) {
+    let dir = scratch(
+        "montage",
+        &format!("identical-{photo_bits}-{out_bits:?}-{}", camera.is_some()),
+    );
     write_box(&dir);
     write_noise_photo(&dir.join("photo.png"), photo_bits);
     let scene = write_scene(&dir, "photo.png", "");
+    if let Some(camera) = camera {
+        let text = std::fs::read_to_string(&scene).unwrap().replace(
+            "[camera]\nposition_m = [0.0, 0.0, 3.0]\nlook_at_m = [0.0, 40.0, 0.0]\nfov_y_deg = 40.0\n",
+            camera,
+        );
+        assert!(text.contains("k1"));
+        std::fs::write(&scene, text).unwrap();
+    }
     let out = dir.join("out.png");
     let more: Vec<&str> = out_bits.map_or(vec![], |b| vec!["--bits", b]);
     render(&scene, &out, &more);
@@ -204,6 +235,13 @@ fn a_16_bit_photo_stays_bit_identical_outside_water_and_model() {
 #[test]
 fn an_8_bit_photo_montaged_to_16_bits_keeps_its_codes_times_257() {
     untouched_pixels_are_bit_identical(8, Some("16"));
+}
+
+/// With k1 ≠ 0 the passes draw the undistorted cover and the layers are resampled to the
+/// photo's pixels: the photo still keeps its codes outside water and model.
+#[test]
+fn a_photo_under_a_distorted_camera_stays_bit_identical_outside_water_and_model() {
+    untouched_pixels_are_bit_identical_with(8, None, Some(DISTORTED_CAMERA));
 }
 
 #[test]
@@ -452,4 +490,34 @@ fn the_montage_does_not_depend_on_the_thread_count() {
         assert!(result.status.success());
     }
     assert_eq!(std::fs::read(&one).unwrap(), std::fs::read(&eight).unwrap());
+}
+
+/// `render_layers`' colour is `render`'s, bit for bit, with and without lens distortion.
+#[test]
+fn the_layered_render_is_the_plain_render() {
+    for camera in [None, Some(DISTORTED_CAMERA)] {
+        let dir = scratch("montage", &format!("layered-{}", camera.is_some()));
+        write_box(&dir);
+        let scene = write_scene(&dir, "unused.png", "");
+        let mut text = std::fs::read_to_string(&scene).unwrap();
+        text.truncate(text.find("[photo]").unwrap());
+        if let Some(camera) = camera {
+            text = text.replace(
+                "[camera]\nposition_m = [0.0, 0.0, 3.0]\nlook_at_m = [0.0, 40.0, 0.0]\nfov_y_deg = 40.0\n",
+                camera,
+            );
+        }
+        std::fs::write(&scene, text).unwrap();
+        let scene = load_scene(&scene).unwrap();
+        let settings = RenderSettings {
+            width: W,
+            height: H,
+            ..RenderSettings::from_scene(&scene)
+        };
+        let prepared = prepare(&scene, &settings).unwrap();
+        let plain = aquatint::render::render(&prepared, &settings, &|| {});
+        let layered = render_layers(&prepared, &settings, &|| {});
+        assert_eq!(layered.beauty, plain);
+        assert_eq!((layered.montage.width, layered.montage.height), (W, H));
+    }
 }
