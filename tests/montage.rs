@@ -189,6 +189,15 @@ fn untouched_pixels_are_bit_identical_with(
 
     let written = image::open(&out).unwrap();
     assert_eq!((written.width(), written.height()), (W, H));
+    if camera.is_some() {
+        // The sidecar reports the photo's camera, lens included, not the undistorted cover.
+        let sidecar: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("out.png.json")).unwrap())
+                .unwrap();
+        assert_eq!(sidecar["camera"]["k1"], -0.1);
+        assert_eq!(sidecar["camera"]["width"], W);
+        assert_eq!(sidecar["camera"]["principal_point_px"][0], 32.0);
+    }
     let expected_bits = out_bits.map_or(photo_bits, |b| b.parse().unwrap());
     let is_16 = matches!(written, image::DynamicImage::ImageRgb16(_));
     assert_eq!(is_16, expected_bits == 16);

@@ -146,7 +146,8 @@ pub fn render_and_write_frame(
             .unwrap_or_default(),
         scene: hash_file("scene", &scene.source)?,
         inputs,
-        camera: prepared.camera.report(),
+        // The photo camera, lens included (`camera` is the undistorted cover under k1).
+        camera: prepared.photo_camera.report(),
         settings: settings_record,
         montage: montage_record,
     };
