@@ -185,7 +185,8 @@ fn median(values: &mut [f64]) -> f64 {
 /// by s and tone mapped, equals the photo's median there: s = T⁻¹(median Y_photo) /
 /// median Y_render, with T the tone curve. A ratio of medians is robust to the few pixels
 /// where photo and render disagree in content (a boat, a glint); since T is monotone the
-/// median passes through it exactly. Only pixels wholly inside the region count, and none
+/// median passes through it exactly (for grey pixels; T acts per channel, so for coloured
+/// ones under the filmic curve the fit on luminance is approximate). Only pixels wholly inside the region count, and none
 /// whose photo is clipped (a channel at the largest code).
 pub fn fit_exposure(
     photo: &PhotoPixels,
