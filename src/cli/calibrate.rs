@@ -8,6 +8,7 @@ use aquatint::camera::calibrate::{
     Calibration, CalibrationOptions, ControlPoint, FocalLength, Method, calibrate,
 };
 use aquatint::load::load_control_points;
+use aquatint::load::photo::{photo_focal_px, read_photo};
 use aquatint::output::write_atomically;
 use clap::Args;
 use std::io::Write;
@@ -52,24 +53,25 @@ pub struct CalibrateArgs {
     output: PathBuf,
 }
 
-/// The photo's size in pixels, as displayed.
-///
-/// TODO(photo): until src/load/photo.rs (the oriented photo with its EXIF) lands, this reads
-/// the stored size only, so a photo with an EXIF orientation of 5–8 (rotated by 90°) gets
-/// its width and height swapped, and no EXIF focal length is offered. Swap this function for
-/// the photo loader's size and focal length.
-fn photo_size_and_focal(path: &Path) -> anyhow::Result<((u32, u32), Option<f64>)> {
-    let size = image::ImageReader::open(path)
-        .map_err(|e| anyhow::anyhow!("{}: cannot open the photo: {e}", path.display()))?
-        .with_guessed_format()
-        .map_err(|e| anyhow::anyhow!("{}: cannot read the photo: {e}", path.display()))?
-        .into_dimensions()
-        .map_err(|e| anyhow::anyhow!("{}: cannot read the photo's size: {e}", path.display()))?;
-    Ok((size, None))
+/// The oriented photo's size (EXIF orientation applied, so that the control points' pixels
+/// and the camera agree) and, when its EXIF gives one, a starting focal length in pixels
+/// (`--sensor-width-mm` makes the real focal length usable; else the 35 mm equivalent).
+/// The photo's warnings (a non-sRGB profile, unreadable EXIF) are printed.
+fn photo_size_and_focal(
+    path: &Path,
+    sensor_width_mm: Option<f64>,
+) -> anyhow::Result<((u32, u32), Option<f64>)> {
+    let photo = read_photo(path)?;
+    for warning in &photo.warnings {
+        eprintln!("warning: {warning}");
+    }
+    let focal = photo_focal_px(&photo.exif, photo.width, photo.height, sensor_width_mm);
+    Ok(((photo.width, photo.height), focal))
 }
 
 pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
-    let ((width, height), exif_focal_px) = photo_size_and_focal(&args.photo)?;
+    let ((width, height), exif_focal_px) =
+        photo_size_and_focal(&args.photo, args.sensor_width_mm)?;
     let points = load_control_points(&args.points)?;
     let positive = |name: &str, v: f64| {
         anyhow::ensure!(
