@@ -10,7 +10,7 @@ use crate::composite::montage::{
 use crate::composite::tone::exposure_scale;
 use crate::layers::LayeredRender;
 use crate::load::photo::{Photo, PhotoError, read_photo};
-use crate::scene::{Output, PhotoSpec, RegionSpec, Scene};
+use crate::scene::{MeshRole, Output, PhotoSpec, RegionSpec, Scene};
 use std::path::PathBuf;
 
 /// Why a montage cannot be made; each message names the file and the field.
@@ -142,10 +142,14 @@ pub struct Montage {
 }
 
 /// Composites `render` over the photo at `out_bits` (8 or 16) bits per channel.
+///
+/// `baseline` is the render without the proposed construction, for `water_mode =
+/// "differential"` (`composite_montage`).
 pub fn make_montage(
     scene: &Scene,
     inputs: &MontageInputs,
     render: &LayeredRender,
+    baseline: Option<&LayeredRender>,
     output: &Output,
     out_bits: u32,
 ) -> Result<Montage, MontageError> {
@@ -178,6 +182,7 @@ pub fn make_montage(
     let image = composite_montage(
         &photo,
         &render.montage,
+        baseline.map(|b| &b.montage),
         inputs.water.as_ref(),
         inputs.foreground.as_ref(),
         mapping,
@@ -188,4 +193,12 @@ pub fn make_montage(
         exposure,
         mapping,
     })
+}
+
+/// The scene as the site is today: `scene` without its proposed meshes (the baseline of
+/// differential water).
+pub fn without_proposed(scene: &Scene) -> Scene {
+    let mut existing = scene.clone();
+    existing.meshes.retain(|m| m.role == MeshRole::Existing);
+    existing
 }

@@ -530,3 +530,109 @@ fn the_layered_render_is_the_plain_render() {
         assert_eq!((layered.montage.width, layered.montage.height), (W, H));
     }
 }
+
+/// Differential water (`water_mode = "differential"`). Over a photo that *is* the render
+/// of the site without the box, it must give what the plain replacement gives: the photo's
+/// light times (with box)/(without box) is the render with the box, up to the photo's 8-bit
+/// quantisation. Over a photo of the site one stop darker than the render, it must keep the
+/// photo's own water wherever the box changes nothing (the replacement would brighten it),
+/// and still change the photo where the box reflects and hides the water.
+#[test]
+fn differential_water_keeps_the_photo_and_adds_what_the_box_changes() {
+    let dir = scratch("montage", "differential");
+    write_box(&dir);
+    let site = |ev: f64| {
+        format!(
+            r#"[output]
+samples_per_pixel = 4
+exposure_ev100 = {ev}
+tone_map = "clip"
+
+[camera]
+position_m = [0.0, 0.0, 3.0]
+look_at_m = [0.0, 40.0, 0.0]
+fov_y_deg = 40.0
+
+[sun]
+zenith_deg = 50.0
+
+[bottom]
+depth_m = 5.0
+
+[wind]
+speed_m_s = 3.0
+direction_deg = 200.0
+seed = 3
+"#
+        )
+    };
+    let read = |p: &Path| image::open(p).unwrap().to_rgb8().into_raw();
+    let montage = |photo_ev: f64, mode: &str| {
+        let name = format!("{mode}-{photo_ev}");
+        let baseline_scene = dir.join(format!("site-{name}.toml"));
+        let sized = site(photo_ev).replace(
+            "[output]\n",
+            &format!("[output]\nwidth = {W}\nheight = {H}\n"),
+        );
+        std::fs::write(&baseline_scene, sized).unwrap();
+        let photo = dir.join(format!("photo-{name}.png"));
+        render(&baseline_scene, &photo, &["--quiet"]);
+        let scene = dir.join(format!("{name}.toml"));
+        std::fs::write(
+            &scene,
+            format!(
+                "{}\n[[mesh]]\npath = \"box.obj\"\n\n[photo]\npath = \"photo-{name}.png\"\n\
+                 water_mode = \"{mode}\"\n[photo.water]\npolygons = [{WATER}]\n",
+                site(14.0)
+            ),
+        )
+        .unwrap();
+        let out = dir.join(format!("{name}.png"));
+        render(&scene, &out, &["--quiet"]);
+        (read(&photo), read(&out))
+    };
+    let codes_apart = |a: &[u8], b: &[u8], by: u8| {
+        a.iter()
+            .zip(b)
+            .filter(|(x, y)| x.abs_diff(**y) > by)
+            .count()
+    };
+
+    let (_, replaced) = montage(14.0, "replace");
+    let (photo, differential) = montage(14.0, "differential");
+    let worst = replaced
+        .iter()
+        .zip(&differential)
+        .map(|(a, b)| a.abs_diff(*b))
+        .max()
+        .unwrap();
+    assert!(
+        worst <= 2,
+        "differential differs from replacement by {worst} codes"
+    );
+    let changed = codes_apart(&photo, &differential, 3);
+    assert!(
+        changed > 20,
+        "the box changed only {changed} samples of the photo"
+    );
+
+    let (dark, replaced) = montage(15.0, "replace");
+    let (_, differential) = montage(15.0, "differential");
+    let water_rows = 3 * (W as usize) * 26..;
+    let kept = codes_apart(
+        &dark[water_rows.clone()],
+        &differential[water_rows.clone()],
+        1,
+    );
+    let brightened = codes_apart(&dark[water_rows.clone()], &replaced[water_rows.clone()], 1);
+    let water_samples = dark[water_rows].len();
+    eprintln!(
+        "differential {worst} codes from replacement; of {water_samples} water samples of the \
+         darker photo, differential moved {kept} and replacement {brightened}"
+    );
+    assert!(
+        kept * 5 < water_samples && brightened * 2 > water_samples,
+        "of {water_samples} water samples, differential moved {kept} and replacement {brightened}"
+    );
+    assert!(codes_apart(&dark, &differential, 3) > 20);
+}

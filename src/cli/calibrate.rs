@@ -70,8 +70,7 @@ fn photo_size_and_focal(
 }
 
 pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
-    let ((width, height), exif_focal_px) =
-        photo_size_and_focal(&args.photo, args.sensor_width_mm)?;
+    let ((width, height), exif_focal_px) = photo_size_and_focal(&args.photo, args.sensor_width_mm)?;
     let points = load_control_points(&args.points)?;
     let positive = |name: &str, v: f64| {
         anyhow::ensure!(

@@ -1,10 +1,13 @@
 //! `aquatint render SCENE.toml -o OUT.png`.
 
-use super::render_outputs::{FrameFormat, read_scene_photo, render_and_write_frame, write_page};
+use super::render_outputs::{
+    FrameFormat, PhotoFrame, read_scene_photo, render_and_write_frame, write_page,
+};
+use aquatint::montage::without_proposed;
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
 use aquatint::render::{RenderSettings, prepare};
-use aquatint::scene::load_scene;
+use aquatint::scene::{WaterMode, load_scene};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -160,6 +163,13 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let pool = pool.build()?;
 
     let prepared = pool.install(|| prepare(&scene, &settings))?;
+    // Differential water needs the site as it is: the same scene without the proposed meshes.
+    let baseline = match scene.photo.as_ref().map(|p| p.water_mode) {
+        Some(WaterMode::Differential) => {
+            Some(pool.install(|| prepare(&without_proposed(&scene), &settings))?)
+        }
+        _ => None,
+    };
     if !args.quiet {
         for warning in photo.iter().flat_map(|p| &p.warnings) {
             eprintln!("warning: {warning}");
@@ -220,7 +230,10 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
                 &prepared,
                 &frame_settings,
                 &scene,
-                photo.as_ref(),
+                photo.as_ref().map(|inputs| PhotoFrame {
+                    inputs,
+                    baseline: baseline.as_ref(),
+                }),
                 frame_format,
                 output,
                 &|| bar.inc(1),

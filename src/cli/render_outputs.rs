@@ -51,13 +51,21 @@ pub fn read_scene_photo(
     Ok(Some(inputs))
 }
 
+/// What a montage frame is made over: the photo and its regions, and for differential water
+/// the site without the proposed meshes.
+#[derive(Clone, Copy)]
+pub struct PhotoFrame<'a> {
+    pub inputs: &'a MontageInputs,
+    pub baseline: Option<&'a PreparedScene>,
+}
+
 /// Renders one frame and writes it and its sidecar; returns the montage's notes (exposure
 /// match) for the caller to print and for the before/after page.
 pub fn render_and_write_frame(
     prepared: &PreparedScene,
     settings: &RenderSettings,
     scene: &Scene,
-    photo: Option<&MontageInputs>,
+    photo: Option<PhotoFrame>,
     format: FrameFormat,
     output: &Path,
     progress: &(dyn Fn() + Sync),
@@ -66,7 +74,9 @@ pub fn render_and_write_frame(
     let mut montage_record = None;
     let png_bits = format
         .png_bits
-        .unwrap_or(photo.map_or(8, |p| p.photo.bits_per_channel));
+        .unwrap_or(photo.map_or(8, |p| p.inputs.photo.bits_per_channel));
+    let baseline = photo.and_then(|p| p.baseline);
+    let photo = photo.map(|p| p.inputs);
     if format.exr {
         // The EXR is the render itself, scene-referred, with its G-buffer channels; a photo
         // (display-referred) has no place in it.
@@ -74,7 +84,15 @@ pub fn render_and_write_frame(
         write_exr_with_channels(output, &layers.beauty, &layers.channels)?;
     } else if let Some(inputs) = photo {
         let layers = render_layers(prepared, settings, progress);
-        let montage = make_montage(scene, inputs, &layers, &scene.output, png_bits)?;
+        let baseline_layers = baseline.map(|b| render_layers(b, settings, &|| {}));
+        let montage = make_montage(
+            scene,
+            inputs,
+            &layers,
+            baseline_layers.as_ref(),
+            &scene.output,
+            png_bits,
+        )?;
         match png_bits {
             16 => write_png16(output, &montage.image.to_display16())?,
             _ => write_png(output, &montage.image.to_display8())?,

@@ -110,15 +110,26 @@ pub fn convert_code(code: u16, from: u32, to: u32) -> u16 {
 
 /// Composites the render over the photo (see the module's equations). `water` and
 /// `foreground` are the regions' coverages (`None`: empty); `out_bits` is 8 or 16.
+///
+/// With `baseline` (the same render without the proposed construction), the water samples
+/// are used differentially: the photo's water, taken back to exposed linear light through the
+/// tone curve, times the ratio of the water's mean radiance with and without the
+/// construction (per channel), and tone mapped again. Where the construction changes nothing
+/// the ratio is 1 and the photo's water comes back as it was; where a baseline pixel has no
+/// water or no light, the rendered water is used as in the plain mode.
 pub fn composite_montage(
     photo: &PhotoPixels,
     layers: &MontageLayers,
+    baseline: Option<&MontageLayers>,
     water: Option<&Coverage>,
     foreground: Option<&Coverage>,
     mapping: DisplayMapping,
     out_bits: u32,
 ) -> MontageImage {
     assert_eq!((photo.width, photo.height), (layers.width, layers.height));
+    if let Some(b) = baseline {
+        assert_eq!((b.width, b.height), (layers.width, layers.height));
+    }
     let max_out = ((1u32 << out_bits) - 1) as f32;
     let codes: Vec<u16> = (0..layers.water_cover.len())
         .into_par_iter()
@@ -135,9 +146,24 @@ pub fn composite_montage(
             }
             let (w, mo) = (layers.water_radiance[i], layers.model_radiance[i]);
             let p = photo.linear[i];
+            let base = baseline.map(|b| (b.water_radiance[i], b.water_cover[i]));
             [0, 1, 2].map(|c| {
-                let mean = (m * w[c] + mo[c]) / a;
-                let rendered = display_linear(mean, mapping.scale, mapping.tone_map);
+                // The water's mean radiance: rendered, or (differentially) the photo's light
+                // scaled by what the construction changes, both as radiance × exposure.
+                let water_exposed = match base {
+                    Some((w0, c_w0)) if c_w > 0.0 && c_w0 > 0.0 && w0[c] > 0.0 => {
+                        let ratio = (w[c] / c_w) / (w0[c] / c_w0);
+                        photo_exposed(p[c], mapping.tone_map).map(|e| e * ratio)
+                    }
+                    _ => None,
+                };
+                let rendered = match water_exposed {
+                    Some(e) => {
+                        let exposed = (m * c_w * e + mapping.scale * mo[c]) / a;
+                        display_linear(exposed, 1.0, mapping.tone_map)
+                    }
+                    None => display_linear((m * w[c] + mo[c]) / a, mapping.scale, mapping.tone_map),
+                };
                 let out = weight * rendered + (1.0 - weight) * p[c];
                 (srgb::encode(out) * max_out + 0.5) as u16
             })
@@ -148,6 +174,16 @@ pub fn composite_montage(
         height: layers.height,
         bits_per_channel: out_bits,
         codes,
+    }
+}
+
+/// The exposed linear light behind the photo's display-linear value `photo`: T⁻¹(p) for the
+/// tone curve T. None where the curve has saturated (filmic at 1): such a value says nothing
+/// about the light behind it, and the rendered water is used there instead.
+fn photo_exposed(photo: f32, tone_map: ToneMap) -> Option<f32> {
+    match tone_map {
+        ToneMap::Clip => (photo < 1.0).then_some(photo),
+        ToneMap::Filmic => aces_filmic_inverse(photo),
     }
 }
 
@@ -287,7 +323,7 @@ mod tests {
                 codes: &codes,
                 linear: &linear,
             };
-            let out = composite_montage(&photo, &layers, Some(&water), None, IDENTITY, bits);
+            let out = composite_montage(&photo, &layers, None, Some(&water), None, IDENTITY, bits);
             assert_eq!(&out.codes[0..3], &codes[0..3], "{bits} bits: untouched");
             let max = ((1u32 << bits) - 1) as f32;
             let code = |v: f32| (srgb::encode(v) * max + 0.5) as u16;
@@ -322,6 +358,7 @@ mod tests {
         let out = composite_montage(
             &photo,
             &layers,
+            None,
             Some(&water),
             Some(&foreground),
             IDENTITY,
@@ -329,7 +366,7 @@ mod tests {
         );
         assert_eq!(&out.codes[6..9], &codes[6..9]);
         // Without a water region, the water samples are not used at all.
-        let out = composite_montage(&photo, &layers, None, None, IDENTITY, 8);
+        let out = composite_montage(&photo, &layers, None, None, None, IDENTITY, 8);
         assert_eq!(&out.codes[3..6], &codes[3..6]);
         assert_ne!(&out.codes[6..9], &codes[6..9]);
     }

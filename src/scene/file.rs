@@ -163,6 +163,7 @@ pub enum Scale {
 #[serde(deny_unknown_fields)]
 pub struct PhotoTable {
     pub path: String,
+    pub water_mode: Option<String>,
     pub water: Option<RegionTable>,
     pub foreground: Option<RegionTable>,
     pub exposure_match: Option<RegionTable>,

@@ -23,7 +23,7 @@ use crate::waves::stokes::{StokesWave, StokesWaveSpec};
 pub use error::SceneError;
 use file::{Scale, SceneFile};
 use glam::{DVec2, DVec3, Vec3};
-pub use photo::{MeshRole, PhotoSpec, RegionSpec};
+pub use photo::{MeshRole, PhotoSpec, RegionSpec, WaterMode};
 pub use presets::PhaseSpec;
 use std::path::{Path, PathBuf};
 

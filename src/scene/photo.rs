@@ -18,6 +18,21 @@ pub enum MeshRole {
     Existing,
 }
 
+/// How the water region of the photo is re-rendered.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum WaterMode {
+    /// The rendered water replaces the photo's: right where the render matches the site,
+    /// and for a site photographed before it was flooded or dredged.
+    #[default]
+    Replace,
+    /// Differential rendering (Debevec 1998): the photo's own water is kept and multiplied,
+    /// per channel, by how much the proposed construction changes the rendered water — the
+    /// render with it over the render without it, in exposed linear light. The photo's waves,
+    /// colour and glitter stay; the structure's reflection, shadow and the water it hides
+    /// are added. Two renders instead of one.
+    Differential,
+}
+
 /// A region of the photo, in pixels of the oriented photo (origin at the top-left corner, u
 /// right, v down; pixel (i, j) covers [i, i+1) × [j, j+1)).
 #[derive(Clone, Debug, PartialEq)]
@@ -39,6 +54,8 @@ pub struct PhotoSpec {
     pub path: PathBuf,
     /// Re-rendered as water (the water samples of the render are used there).
     pub water: Option<RegionSpec>,
+    /// How the water region is re-rendered.
+    pub water_mode: WaterMode,
     /// Stands in front of the model: the photo is restored there, over everything.
     pub foreground: Option<RegionSpec>,
     /// Where one exposure scale is fitted between photo and render (a stretch of sky or
@@ -68,9 +85,20 @@ impl Validator<'_> {
         let region = |name: &str, r: &Option<RegionTable>| {
             r.as_ref().map(|r| self.region(name, r)).transpose()
         };
+        let water_mode = match t.water_mode.as_deref() {
+            None | Some("replace") => WaterMode::Replace,
+            Some("differential") => WaterMode::Differential,
+            Some(other) => {
+                return Err(self.error(
+                    ("photo", None, "water_mode"),
+                    format!("`{other}`: must be \"replace\" or \"differential\""),
+                ));
+            }
+        };
         Ok(PhotoSpec {
             path,
             water: region("water", &t.water)?,
+            water_mode,
             foreground: region("foreground", &t.foreground)?,
             exposure_match: region("exposure_match", &t.exposure_match)?,
             output_width: output.and_then(|o| o.width),
