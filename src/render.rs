@@ -10,7 +10,8 @@ use crate::load::albedo_map::{AlbedoMap, load_albedo_map};
 use crate::load::{
     LoadError, LoadOptions, SurveyLoadError, load_model, load_shoreline, load_soundings,
 };
-use crate::raster::{self, RasterScene, RasterTarget, WaterPlane};
+use crate::raster::gbuffer::{GBuffer, SurfaceKind};
+use crate::raster::{self, RasterScene, RasterTarget, SunShadows, WaterPlane};
 use crate::scene::{BathymetrySpec, BottomPath, Scene};
 use crate::shade::{self, FrameLighting, Lighting, SpectralLighting, SunOnWater};
 use crate::sky::glint::cox_munk_slope_variance;
@@ -106,6 +107,14 @@ pub struct PreparedScene {
     /// The whole surface's mean-square slope from the wind (Cox–Munk), when there is wind.
     pub wind_slope_variance: Option<f64>,
     pub refractive_index: f64,
+    /// The water level in render coordinates [m].
+    pub level_render: f32,
+    /// The opaque meshes' parts above the water, mirrored about its level (render
+    /// coordinates), when the scene has water and any mesh rises above it: the reflection
+    /// pass's geometry (docs/reflections.md).
+    pub mirrored: Option<RasterScene>,
+    /// The unit direction to the sun when the sun is up and a mesh can cast a shadow.
+    pub shadow_sun: Option<DVec3>,
     /// Loader and builder warnings, each naming its file.
     pub warnings: Vec<String>,
     /// Per mesh entry of the scene: what its file contained.
@@ -224,10 +233,30 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
                 .map(|w| format!("{}: [wind]: {w}", scene.source.display())),
         );
     }
+    let mut lighting = frame_lighting(scene)?;
+    let level_render = (scene.water.level_m - camera.position_site().z) as f32;
+    let has_water = bathymetry
+        .as_ref()
+        .is_none_or(|b| !b.tin.water_triangles.is_empty());
+    let mirrored = (has_water && geometry.has_opaque_above(level_render))
+        .then(|| geometry.mirrored_about(level_render));
+    let shadow_sun = lighting.sun_direction().filter(|_| geometry.has_opaque());
+    if mirrored.is_none() {
+        lighting.add_note(
+            "no mesh rises above the water: no reflection pass, the water reflects the sky"
+                .to_owned(),
+        );
+    }
+    if !geometry.has_opaque() {
+        lighting.add_note("no mesh: no shadow maps".to_owned());
+    }
     Ok(PreparedScene {
         camera,
         geometry,
-        lighting: frame_lighting(scene)?,
+        lighting,
+        level_render,
+        mirrored,
+        shadow_sun,
         water: bathymetry.is_none().then(|| WaterPlane {
             level_m: scene.water.level_m,
             depth_m: scene.bottom.depth_as_rendered_m() as f32,
@@ -422,17 +451,119 @@ pub fn render(
     let weight = 1.0 / offsets.len() as f32;
     // One set of raster buffers for every pass: no allocation per pass.
     let mut target = RasterTarget::new(settings.width, settings.height);
-    for offset in offsets {
+    let mut mirror = prepared
+        .mirrored
+        .as_ref()
+        .map(|_| MirrorPass::new(settings));
+    let mut shadows: Option<SunShadows> = None;
+    for (pass, offset) in offsets.into_iter().enumerate() {
         gbuffer_pass(prepared, settings, offset, &mut target, progress);
-        shade::shade_into(
+        // The mirrored view, only where the pass sees water.
+        let reflecting = match (&prepared.mirrored, &mut mirror) {
+            (Some(geometry), Some(m)) if sees_water(&target.gbuffer) => {
+                raster::render_gbuffer_into(
+                    geometry,
+                    &prepared.camera,
+                    offset,
+                    None,
+                    &mut m.target,
+                    &|| {},
+                );
+                Some(m)
+            }
+            _ => None,
+        };
+        // The shadow maps are fitted to what the first pass sees (direct and mirrored); the
+        // later passes' samples lie within a pixel of those.
+        if pass == 0
+            && let Some(to_sun) = prepared.shadow_sun
+        {
+            let receivers = shadow_receivers(
+                &target.gbuffer,
+                reflecting.as_deref().map(|m| &m.target.gbuffer),
+                prepared.level_render,
+            );
+            shadows = SunShadows::build(
+                to_sun,
+                &prepared.geometry,
+                &receivers,
+                shadow_map_resolution(settings),
+            );
+        }
+        let view = reflecting.map(|m| {
+            shade::reflection::shade_mirror(
+                &m.target.gbuffer,
+                &prepared.lighting,
+                shadows.as_ref(),
+                prepared.level_render,
+                &mut m.radiance,
+            );
+            shade::MirrorView {
+                gbuffer: &m.target.gbuffer,
+                radiance: &m.radiance,
+                camera: &prepared.camera,
+                sample_offset: offset,
+            }
+        });
+        shade::shade_into_with(
             &target.gbuffer,
             &prepared.camera,
             offset,
             &prepared.lighting,
             prepared.sun_on_water(),
+            &shade::MeshLight {
+                shadows: shadows.as_ref(),
+                reflection: view.as_ref(),
+            },
             weight,
             &mut image.pixels,
         );
     }
     image
+}
+
+/// The reflection pass's buffers, reused from one sample offset to the next.
+struct MirrorPass {
+    target: RasterTarget,
+    radiance: Vec<[f32; 3]>,
+}
+
+impl MirrorPass {
+    fn new(settings: &RenderSettings) -> MirrorPass {
+        MirrorPass {
+            target: RasterTarget::new(settings.width, settings.height),
+            radiance: vec![[0.0; 3]; settings.width as usize * settings.height as usize],
+        }
+    }
+}
+
+fn sees_water(gbuffer: &GBuffer) -> bool {
+    gbuffer.samples.iter().any(|g| g.kind == SurfaceKind::Water)
+}
+
+/// Every surface point a pass sees, directly or in the water's mirror (there at its real,
+/// unmirrored position), in render coordinates: where the shadow maps need texels.
+fn shadow_receivers(direct: &GBuffer, mirrored: Option<&GBuffer>, level_render: f32) -> Vec<Vec3> {
+    let seen = |g: &&raster::gbuffer::GSample| g.kind != SurfaceKind::Sky;
+    let mut points: Vec<Vec3> = direct
+        .samples
+        .iter()
+        .filter(seen)
+        .map(|g| g.position)
+        .collect();
+    if let Some(m) = mirrored {
+        points.extend(
+            m.samples
+                .iter()
+                .filter(seen)
+                .map(|g| raster::mirror::mirror_point(g.position, level_render)),
+        );
+    }
+    points
+}
+
+/// Texels on a side of each shadow cascade: the image's larger side, so a cascade's texel is
+/// about a pixel's footprint across the receivers it covers, within [512, 2048].
+fn shadow_map_resolution(settings: &RenderSettings) -> usize {
+    (settings.width.max(settings.height) as usize).clamp(512, 2048)
 }

@@ -17,8 +17,10 @@
 pub mod bands;
 pub mod clip;
 pub mod gbuffer;
+pub mod mirror;
 pub mod scene;
 pub mod setup;
+pub mod shadow_map;
 pub mod water_plane;
 
 use crate::camera::PinholeCamera;
@@ -29,6 +31,7 @@ use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 pub use scene::{RasterScene, RasterTriangle};
 use setup::{FIXED_ONE, TriangleSetup};
+pub use shadow_map::SunShadows;
 pub use water_plane::WaterPlane;
 
 /// Projects, clips and sets up every triangle of `scene` for one sample offset.

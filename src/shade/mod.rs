@@ -3,6 +3,7 @@
 
 pub mod bottom_hit;
 pub mod frame;
+pub mod reflection;
 pub mod spectral;
 pub mod surface;
 pub mod water;
@@ -10,8 +11,10 @@ pub mod wave_normals;
 
 use crate::camera::PinholeCamera;
 use crate::radiometry::{Radiance, Rgb};
+use crate::raster::SunShadows;
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
 pub use frame::FrameLighting;
+pub use reflection::MirrorView;
 pub use spectral::SpectralLighting;
 
 /// The share of a pixel's view that a bump-mapped facet takes, relative to the flat surface
@@ -81,6 +84,54 @@ impl Lighting {
         }
     }
 
+    /// As [`Self::water_with`], with the meshes' shadow and reflection.
+    #[inline]
+    pub fn water_occluded(
+        &self,
+        view: DVec3,
+        normal: DVec3,
+        depth_m: f64,
+        sun: water::SunReflection,
+        bottom_albedo: Option<Rgb>,
+        occlusion: water::Occlusion,
+    ) -> Radiance {
+        match self {
+            Lighting::Rgb(f) => {
+                water::water_terms_occluded(f, view, normal, depth_m, sun, bottom_albedo, occlusion)
+                    .total()
+            }
+            Lighting::Spectral(s) => {
+                s.water_occluded(view, normal, depth_m, sun, bottom_albedo, occlusion)
+            }
+        }
+    }
+
+    /// As [`Self::surface`], with `sun_visibility` of the sun reaching the point.
+    #[inline]
+    pub fn surface_lit(&self, normal: DVec3, albedo: Rgb, sun_visibility: f64) -> Radiance {
+        match self {
+            Lighting::Rgb(f) => surface::lambertian_radiance_lit(f, normal, albedo, sun_visibility),
+            Lighting::Spectral(s) => s.surface_lit(normal, albedo, sun_visibility),
+        }
+    }
+
+    /// The unit direction toward the sun, when it is above the horizon.
+    pub fn sun_direction(&self) -> Option<DVec3> {
+        let sun = match self {
+            Lighting::Rgb(f) => &f.sun,
+            Lighting::Spectral(s) => &s.first_frame().sun,
+        };
+        sun.is_above_horizon().then(|| sun.direction())
+    }
+
+    /// Adds a note on a term the frame skips.
+    pub fn add_note(&mut self, note: String) {
+        match self {
+            Lighting::Rgb(f) => f.notes.push(note),
+            Lighting::Spectral(s) => s.add_note(note),
+        }
+    }
+
     #[inline]
     pub fn surface(&self, normal: DVec3, albedo: Rgb) -> Radiance {
         match self {
@@ -105,7 +156,7 @@ impl Lighting {
         }
     }
 }
-use glam::{DVec2, DVec3, Vec2};
+use glam::{DVec2, DVec3, Vec2, Vec3};
 use rayon::prelude::*;
 
 /// Adds `weight` × the radiance of every sample of `gbuffer` into `accumulator` (row-major,
@@ -122,6 +173,46 @@ pub fn shade_into(
     weight: f32,
     accumulator: &mut [[f32; 3]],
 ) {
+    shade_into_with(
+        gbuffer,
+        camera,
+        sample_offset,
+        lighting,
+        sun_on_water,
+        &MeshLight::NONE,
+        weight,
+        accumulator,
+    );
+}
+
+/// What the meshes do to the light of a pass: their shadows and, for the water, their
+/// mirrored view.
+#[derive(Clone, Copy, Default)]
+pub struct MeshLight<'a> {
+    pub shadows: Option<&'a SunShadows>,
+    pub reflection: Option<&'a MirrorView<'a>>,
+}
+
+impl MeshLight<'_> {
+    pub const NONE: MeshLight<'static> = MeshLight {
+        shadows: None,
+        reflection: None,
+    };
+}
+
+/// As [`shade_into`], with the meshes' shadows on every surface and their reflection in the
+/// water.
+#[allow(clippy::too_many_arguments)]
+pub fn shade_into_with(
+    gbuffer: &GBuffer,
+    camera: &PinholeCamera,
+    sample_offset: Vec2,
+    lighting: &Lighting,
+    sun_on_water: SunOnWater,
+    meshes: &MeshLight,
+    weight: f32,
+    accumulator: &mut [[f32; 3]],
+) {
     let width = gbuffer.width as usize;
     accumulator
         .par_chunks_mut(width)
@@ -132,9 +223,17 @@ pub fn shade_into(
                 let view = g.position.as_dvec3().normalize_or_zero();
                 let radiance = match g.kind {
                     SurfaceKind::Sky => None,
-                    SurfaceKind::Opaque => Some(
-                        lighting.surface(g.normal.as_dvec3(), Rgb(g.albedo.as_dvec3().to_array())),
-                    ),
+                    SurfaceKind::Opaque => {
+                        let albedo = Rgb(g.albedo.as_dvec3().to_array());
+                        Some(match meshes.shadows {
+                            None => lighting.surface(g.normal.as_dvec3(), albedo),
+                            Some(s) => lighting.surface_lit(
+                                g.normal.as_dvec3(),
+                                albedo,
+                                s.sun_visibility(g.position, g.normal) as f64,
+                            ),
+                        })
+                    }
                     SurfaceKind::Water => {
                         let sun = match sun_on_water {
                             SunOnWater::Mirror => water::SunReflection::Mirror,
@@ -145,13 +244,34 @@ pub fn shade_into(
                         let normal = g.normal.as_dvec3();
                         let bottom_albedo =
                             (g.albedo.x >= 0.0).then(|| Rgb(g.albedo.as_dvec3().to_array()));
-                        let radiance = lighting.water_with(
-                            view,
-                            normal,
-                            g.water_depth_m as f64,
-                            sun,
-                            bottom_albedo,
-                        );
+                        // The shadow is looked up on the flat surface: the waves only bump
+                        // the normal, the geometry stays at the water level.
+                        let occlusion = water::Occlusion {
+                            sun_visibility: meshes
+                                .shadows
+                                .map_or(1.0, |s| s.sun_visibility(g.position, Vec3::Z) as f64),
+                            reflected_mesh: meshes.reflection.and_then(|r| {
+                                r.reflected_radiance(x as u32, y as u32, g.position, view, normal)
+                            }),
+                        };
+                        let radiance = if occlusion == water::Occlusion::NONE {
+                            lighting.water_with(
+                                view,
+                                normal,
+                                g.water_depth_m as f64,
+                                sun,
+                                bottom_albedo,
+                            )
+                        } else {
+                            lighting.water_occluded(
+                                view,
+                                normal,
+                                g.water_depth_m as f64,
+                                sun,
+                                bottom_albedo,
+                                occlusion,
+                            )
+                        };
                         Some(radiance * bumped_area_weight(normal, view) as f64)
                     }
                 };

@@ -165,6 +165,16 @@ impl SpectralLighting {
         &self.groups[0].frame.notes
     }
 
+    /// Adds a note on a term every group skips.
+    pub fn add_note(&mut self, note: String) {
+        self.groups[0].frame.notes.push(note);
+    }
+
+    /// The first band group's frame: the sun's and the sky's geometry are every group's.
+    pub fn first_frame(&self) -> &FrameLighting {
+        &self.groups[0].frame
+    }
+
     /// Combines one value per band slot of every group into RGB.
     #[inline]
     fn combine(&self, per_group: impl Fn(&FrameLighting, [usize; 3]) -> Radiance) -> Radiance {
@@ -193,6 +203,49 @@ impl SpectralLighting {
         self.combine(|f, bands| {
             let per_band = bottom_albedo.map(|albedo| self.band_albedo(bands, albedo));
             super::water::water_radiance_with(f, view, normal, depth_m, sun, per_band)
+        })
+    }
+
+    /// As [`Self::water_with`], with the meshes' shadow and reflection. The reflected mesh's
+    /// radiance is RGB (the surfaces' spectral shading converted already), so each band
+    /// group reflects no sky where a mesh is seen, and the mesh is added once in RGB,
+    /// weighted by the same reflectance (the refractive index is the same in every band).
+    pub fn water_occluded(
+        &self,
+        view: DVec3,
+        normal: DVec3,
+        depth_m: f64,
+        sun: super::water::SunReflection,
+        bottom_albedo: Option<Rgb>,
+        occlusion: super::water::Occlusion,
+    ) -> Radiance {
+        let per_group = super::water::Occlusion {
+            reflected_mesh: occlusion.reflected_mesh.map(|_| Radiance::ZERO),
+            ..occlusion
+        };
+        let water = self.combine(|f, bands| {
+            let per_band = bottom_albedo.map(|albedo| self.band_albedo(bands, albedo));
+            super::water::water_terms_occluded(f, view, normal, depth_m, sun, per_band, per_group)
+                .total()
+        });
+        match occlusion.reflected_mesh {
+            None => water,
+            Some(mesh) => {
+                let weight = super::water::reflected_weight(&self.groups[0].frame, view, normal);
+                water + mesh * weight
+            }
+        }
+    }
+
+    /// As [`Self::surface`], with `sun_visibility` of the sun reaching the point.
+    pub fn surface_lit(&self, normal: DVec3, albedo: Rgb, sun_visibility: f64) -> Radiance {
+        self.combine(|f, bands| {
+            super::surface::lambertian_radiance_lit(
+                f,
+                normal,
+                self.band_albedo(bands, albedo),
+                sun_visibility,
+            )
         })
     }
 

@@ -104,11 +104,69 @@ pub fn water_terms_with(
     sun: SunReflection,
     bottom_albedo: Option<Rgb>,
 ) -> WaterTerms {
+    water_terms_occluded(
+        frame,
+        view,
+        normal,
+        depth_m,
+        sun,
+        bottom_albedo,
+        Occlusion::NONE,
+    )
+}
+
+/// What the meshes do to a water sample's light, from the reflection and shadow passes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Occlusion {
+    /// The share of the sun that reaches the surface point (1 lit, 0 in a mesh's shadow).
+    /// It scales every direct-sun term: the sun's reflection (mirror or glint), its single
+    /// scattering in the column and its light on the bottom. The sky's terms stay: a shadow
+    /// is lit by the sky. The visibility is the surface point's; the sun light that reaches
+    /// the column and the bottom below it entered the water a little aside (up to
+    /// z_d·tan θ₀′ for the bottom), which is not followed.
+    pub sun_visibility: f64,
+    /// The radiance of a mesh seen along the reflected direction, which replaces the sky's
+    /// radiance there (Fresnel-weighted the same way: the mesh hides the sky, it does not
+    /// add to it).
+    pub reflected_mesh: Option<Radiance>,
+}
+
+impl Occlusion {
+    /// Nothing in the way: the sun and the sky as they are.
+    pub const NONE: Occlusion = Occlusion {
+        sun_visibility: 1.0,
+        reflected_mesh: None,
+    };
+}
+
+/// As [`water_terms_with`], with the meshes' shadow and reflection.
+pub fn water_terms_occluded(
+    frame: &FrameLighting,
+    view: DVec3,
+    normal: DVec3,
+    depth_m: f64,
+    sun: SunReflection,
+    bottom_albedo: Option<Rgb>,
+    occlusion: Occlusion,
+) -> WaterTerms {
     match frame.model {
         WaterModel::Qss | WaterModel::QssMultipleScattering => {
-            corrected_terms(frame, view, normal, depth_m, sun, bottom_albedo)
+            corrected_terms(frame, view, normal, depth_m, sun, bottom_albedo, occlusion)
         }
-        WaterModel::Paper => printed_terms(frame, view, normal, depth_m, bottom_albedo),
+        WaterModel::Paper => printed_terms(frame, view, normal, depth_m, bottom_albedo, occlusion),
+    }
+}
+
+/// The reflectance that weights the radiance reflected toward the camera (the sky's, or a
+/// mesh's): Fresnel's for the corrected models, the printed eq. 11 for `paper`.
+pub fn reflected_weight(frame: &FrameLighting, view: DVec3, normal: DVec3) -> f64 {
+    let n = frame.water.refractive_index();
+    let cos_incident = (-view.dot(normal)).clamp(0.0, 1.0);
+    match frame.model {
+        WaterModel::Qss | WaterModel::QssMultipleScattering => {
+            fresnel::reflectance(cos_incident, n)
+        }
+        WaterModel::Paper => paper::eq11_reflectance(cos_incident.acos(), n),
     }
 }
 
@@ -161,9 +219,11 @@ fn corrected_terms(
     depth_m: f64,
     sun: SunReflection,
     bottom_albedo: Option<Rgb>,
+    occlusion: Occlusion,
 ) -> WaterTerms {
     let n = frame.water.refractive_index();
     let albedo = bottom_albedo.unwrap_or(frame.bottom_albedo);
+    let sun_visibility = occlusion.sun_visibility;
     let cos_incident = (-view.dot(normal)).clamp(0.0, 1.0);
 
     // I_r, eq. 12 corrected (E5): Fresnel-weighted sky radiance along the mirror direction,
@@ -171,14 +231,17 @@ fn corrected_terms(
     // the glint lobe.
     let mirror = view - normal * (2.0 * view.dot(normal));
     let reflectance = fresnel::reflectance(cos_incident, n);
+    let reflected = occlusion
+        .reflected_mesh
+        .unwrap_or_else(|| frame.sky.radiance(mirror));
     let mut terms = WaterTerms {
-        reflected_sky: frame.sky.radiance(mirror) * reflectance,
+        reflected_sky: reflected * reflectance,
         reflected_sun: match sun {
             SunReflection::Mirror => frame.sun.disk_radiance(mirror) * reflectance,
             SunReflection::Glint { slope_variance } => {
                 glint_radiance(frame, view, normal, slope_variance)
             }
-        },
+        } * sun_visibility,
         ..Default::default()
     };
 
@@ -219,7 +282,8 @@ fn corrected_terms(
         }
     };
     let cos_scatter_sun = frame.sun_refracted.dot(view_up);
-    let sun_below = frame.sun_irradiance_below.rgb();
+    // In a mesh's shadow no direct sun enters the water near the point.
+    let sun_below = frame.sun_irradiance_below.rgb() * sun_visibility;
     let b = frame.water.scattering();
     let c_prime = frame.water.qss_attenuation();
     let path_to_bottom = bottom::flat_bottom_path(depth_m, mu);
@@ -228,7 +292,7 @@ fn corrected_terms(
         .as_ref()
         .filter(|d| d.depth_m == depth_m);
     let sun_at_bottom = match constant {
-        Some(d) => d.sun_at_bottom,
+        Some(d) => d.sun_at_bottom * sun_visibility,
         None => Rgb(std::array::from_fn(|c| {
             bottom::attenuated_to_depth(
                 sun_below.0[c],
@@ -342,6 +406,7 @@ fn printed_terms(
     normal: DVec3,
     depth_m: f64,
     bottom_albedo: Option<Rgb>,
+    occlusion: Occlusion,
 ) -> WaterTerms {
     let n = frame.water.refractive_index();
     let albedo = bottom_albedo.unwrap_or(frame.bottom_albedo);
@@ -351,12 +416,14 @@ fn printed_terms(
     let gamma = paper::eq11_reflectance(theta_i, n);
     let sun_in_mirror = frame.sun.disk_radiance(mirror) != Radiance::ZERO;
     let reflected_sun = if sun_in_mirror {
-        Radiance(frame.sun.normal_irradiance().rgb()) * gamma
+        Radiance(frame.sun.normal_irradiance().rgb()) * (gamma * occlusion.sun_visibility)
     } else {
         Radiance::ZERO
     };
     let cos_j = fresnel::refracted_cosine(cos_i, n).unwrap_or(1.0);
-    let incident = frame.irradiance_above().rgb();
+    let incident = (frame.sun.irradiance_on(DVec3::Z) * occlusion.sun_visibility
+        + frame.sky_horizontal_irradiance)
+        .rgb();
     let entry = paper::eq14_entry_transmittance(n);
     let exit = paper::eq8_exit_factor(theta_i, n);
     let a = frame.water.absorption();
@@ -377,7 +444,10 @@ fn printed_terms(
             * paper::eq15_bottom_per_irradiance(albedo.0[c], a.0[c], b.0[c], cos_j, depth_m);
     }
     WaterTerms {
-        reflected_sky: frame.sky.radiance(mirror) * gamma,
+        reflected_sky: occlusion
+            .reflected_mesh
+            .unwrap_or_else(|| frame.sky.radiance(mirror))
+            * gamma,
         reflected_sun,
         column_below: Radiance(column_below),
         bottom_below: Radiance(bottom_below),

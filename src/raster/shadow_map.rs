@@ -1,0 +1,428 @@
+//! Shadows of the opaque meshes from the sun: orthographic depth maps along the sun's
+//! direction, fitted to the surfaces the frame sees, with a slope-scaled depth bias and
+//! percentage-closer filtering (Reeves et al. 1987).
+//!
+//! One map over a shore scene would spend its texels on kilometres of far water and terrain
+//! and blur the shadow of a pier near the camera into a few texels, so the receivers are cut
+//! by their distance from the camera into [`CASCADES`] ranges in geometric progression
+//! (cascaded shadow maps, the "logarithmic split"), and each range gets its own map fitted
+//! to the light-space bounds of its receivers, intersected with those of the casters (a
+//! receiver outside every caster's shadow volume is lit, and needs no texels). The receivers
+//! are the samples of the frame's G-buffers, so the maps cover exactly what is seen; a
+//! sample of a later sample offset that falls outside its cascade's map tries the next
+//! cascade, and is lit if no map holds it.
+//!
+//! The depth test runs on the exact light-space depth (f64 at the receiver, f32 in the map),
+//! every texel centre inside a caster triangle takes its nearest depth: the minimum does not
+//! depend on the order, so the maps are the same on any thread count.
+
+use super::scene::RasterScene;
+use glam::{DVec2, DVec3, Vec3};
+use rayon::prelude::*;
+
+/// Number of distance ranges, each with its own map.
+pub const CASCADES: usize = 8;
+/// Texels added around each cascade's bounds: the PCF kernel's reach.
+const BORDER_TEXELS: f64 = 4.0;
+/// The share of a cascade's extent added on each side of its receivers' bounds, for the
+/// samples of later sample offsets (up to a pixel's footprint beyond those of the first).
+const MARGIN: f64 = 0.03;
+/// Rows of a map rasterized by one task.
+const BAND_ROWS: usize = 16;
+
+/// The light-space frame of the sun: `u`, `v` across the beam, `w` along the light's travel
+/// (away from the sun), so a larger `w` is further from the sun.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct LightFrame {
+    u: DVec3,
+    v: DVec3,
+    w: DVec3,
+}
+
+impl LightFrame {
+    fn new(to_sun: DVec3) -> LightFrame {
+        let w = -to_sun.normalize();
+        let across = to_sun.cross(DVec3::Z);
+        let u = if across.length() > 1e-6 {
+            across.normalize()
+        } else {
+            DVec3::X
+        };
+        LightFrame {
+            u,
+            v: w.cross(u),
+            w,
+        }
+    }
+
+    #[inline]
+    fn across(&self, p: DVec3) -> DVec2 {
+        DVec2::new(p.dot(self.u), p.dot(self.v))
+    }
+}
+
+/// One cascade: a depth map over a light-space rectangle.
+#[derive(Clone, Debug, PartialEq)]
+struct Cascade {
+    origin: DVec2,
+    texel_m: f64,
+    columns: usize,
+    rows: usize,
+    /// Nearest caster depth per texel (∞ where no caster covers it), row-major.
+    depth: Vec<f32>,
+}
+
+impl Cascade {
+    /// The continuous texel coordinates of a light-space point.
+    #[inline]
+    fn texel_of(&self, across: DVec2) -> DVec2 {
+        (across - self.origin) / self.texel_m
+    }
+
+    fn contains(&self, t: DVec2) -> bool {
+        t.x >= 0.0 && t.y >= 0.0 && t.x < self.columns as f64 && t.y < self.rows as f64
+    }
+}
+
+/// The sun's shadow maps of one frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SunShadows {
+    frame: LightFrame,
+    /// Distance of the nearest receiver [m] and ln(far/near)/CASCADES, for the cascade index.
+    near_m: f64,
+    log_step: f64,
+    /// Per distance range; `None` where no receiver of the range can be shadowed.
+    cascades: Vec<Option<Cascade>>,
+}
+
+impl SunShadows {
+    /// Builds the maps for the sun in direction `to_sun` (unit, site axes), the opaque
+    /// triangles of `casters` (render coordinates), and the receivers the frame sees
+    /// (render coordinates, camera at the origin). `resolution` is the side of each map in
+    /// texels. `None` when nothing can be shadowed (the sun below the horizon, no caster, no
+    /// receiver under a caster).
+    pub fn build(
+        to_sun: DVec3,
+        casters: &RasterScene,
+        receivers: &[Vec3],
+        resolution: usize,
+    ) -> Option<SunShadows> {
+        if to_sun.z <= 0.0 || !casters.has_opaque() || receivers.is_empty() {
+            return None;
+        }
+        let frame = LightFrame::new(to_sun);
+        let caster_bounds = casters
+            .triangles
+            .iter()
+            .filter(|t| !t.water)
+            .flat_map(|t| t.vertices)
+            .map(|v| frame.across(casters.positions[v as usize].as_dvec3()))
+            .fold(Bounds::EMPTY, Bounds::with);
+        // Only receivers under the casters can be shadowed; far water beyond them would
+        // stretch the distance ranges for nothing.
+        let shadowable: Vec<(DVec2, f64)> = receivers
+            .iter()
+            .map(|p| (frame.across(p.as_dvec3()), p.length() as f64))
+            .filter(|(across, _)| caster_bounds.contains(*across))
+            .collect();
+        if shadowable.is_empty() {
+            return None;
+        }
+        let near_m = shadowable
+            .iter()
+            .map(|r| r.1)
+            .fold(f64::INFINITY, f64::min)
+            .max(0.1);
+        let far_m = shadowable
+            .iter()
+            .map(|r| r.1)
+            .fold(0.0, f64::max)
+            .max(near_m * 1.0001);
+        let mut shadows = SunShadows {
+            frame,
+            near_m,
+            log_step: (far_m / near_m).ln() / CASCADES as f64,
+            cascades: Vec::new(),
+        };
+        let mut bounds = [Bounds::EMPTY; CASCADES];
+        for &(across, distance) in &shadowable {
+            let k = shadows.cascade_index(distance);
+            bounds[k] = bounds[k].with(across);
+        }
+        // Light-space triangles of the casters, once for every cascade.
+        let triangles: Vec<[DVec3; 3]> = casters
+            .triangles
+            .iter()
+            .filter(|t| !t.water)
+            .map(|t| {
+                t.vertices.map(|v| {
+                    let p = casters.positions[v as usize].as_dvec3();
+                    let a = frame.across(p);
+                    DVec3::new(a.x, a.y, p.dot(frame.w))
+                })
+            })
+            .collect();
+        shadows.cascades = bounds
+            .iter()
+            .map(|b| (!b.is_empty()).then(|| rasterize_cascade(&triangles, b, resolution.max(16))))
+            .collect();
+        shadows
+            .cascades
+            .iter()
+            .any(Option::is_some)
+            .then_some(shadows)
+    }
+
+    fn cascade_index(&self, distance_m: f64) -> usize {
+        if self.log_step <= 0.0 {
+            return 0;
+        }
+        let k = ((distance_m / self.near_m).max(1.0).ln() / self.log_step).floor();
+        (k.max(0.0) as usize).min(CASCADES - 1)
+    }
+
+    /// The share of the sun that reaches the surface point `position` (render coordinates)
+    /// of unit normal `normal`: 1 lit, 0 in shadow, between over a shadow's edge. The filter
+    /// is percentage-closer over a tent of radius 1.5 texels (four bilinear-weighted 2 × 2
+    /// comparisons half a texel either side, 3 × 3 texels in all): the bilinear weights make
+    /// the visibility continuous in the position, where a box of whole texels steps and
+    /// speckles a shadow edge that crosses a surface at a slant. The depth bias grows with
+    /// the tangent of the sun's angle to the surface: across the kernel's reach of ±1.5
+    /// texels a plane tilted by θ to the beam changes its light-space depth by
+    /// 1.5·texel·tan θ, which the bias must exceed to keep a surface from shadowing itself
+    /// ("acne").
+    pub fn sun_visibility(&self, position: Vec3, normal: Vec3) -> f32 {
+        let p = position.as_dvec3();
+        let across = self.frame.across(p);
+        let depth = p.dot(self.frame.w);
+        let cos = (-normal.as_dvec3().dot(self.frame.w)).clamp(0.0, 1.0);
+        let tan = (1.0 - cos * cos).sqrt() / cos.max(0.2);
+        let first = self.cascade_index(p.length());
+        for cascade in self.cascades[first..].iter().flatten() {
+            let t = cascade.texel_of(across);
+            if !cascade.contains(t) {
+                continue;
+            }
+            let bias = cascade.texel_m * (1.0 + 1.5 * tan);
+            let lit = |i: i64, j: i64| -> f64 {
+                let inside = i >= 0
+                    && j >= 0
+                    && (i as usize) < cascade.columns
+                    && (j as usize) < cascade.rows;
+                let occluder = if inside {
+                    cascade.depth[j as usize * cascade.columns + i as usize] as f64
+                } else {
+                    f64::INFINITY
+                };
+                if occluder >= depth - bias { 1.0 } else { 0.0 }
+            };
+            let mut sum = 0.0;
+            for (dx, dy) in [(-0.5, -0.5), (0.5, -0.5), (-0.5, 0.5), (0.5, 0.5)] {
+                // Texel centres sit at k + ½: the bilinear cell of a point starts at the
+                // centre below it.
+                let q = DVec2::new(t.x + dx - 0.5, t.y + dy - 0.5);
+                let (i, j) = (q.x.floor() as i64, q.y.floor() as i64);
+                let (fx, fy) = (q.x - q.x.floor(), q.y - q.y.floor());
+                sum += (1.0 - fx) * (1.0 - fy) * lit(i, j)
+                    + fx * (1.0 - fy) * lit(i + 1, j)
+                    + (1.0 - fx) * fy * lit(i, j + 1)
+                    + fx * fy * lit(i + 1, j + 1);
+            }
+            return (sum / 4.0) as f32;
+        }
+        1.0
+    }
+}
+
+/// An axis-aligned rectangle in light space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Bounds {
+    min: DVec2,
+    max: DVec2,
+}
+
+impl Bounds {
+    const EMPTY: Bounds = Bounds {
+        min: DVec2::splat(f64::INFINITY),
+        max: DVec2::splat(f64::NEG_INFINITY),
+    };
+
+    fn with(self, p: DVec2) -> Bounds {
+        Bounds {
+            min: self.min.min(p),
+            max: self.max.max(p),
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        !(self.min.x <= self.max.x && self.min.y <= self.max.y)
+    }
+
+    fn contains(&self, p: DVec2) -> bool {
+        p.x >= self.min.x && p.y >= self.min.y && p.x <= self.max.x && p.y <= self.max.y
+    }
+}
+
+/// The nearest caster depth at every texel centre of a map of `resolution` texels over the
+/// larger side of `bounds` (square texels), plus a border.
+fn rasterize_cascade(triangles: &[[DVec3; 3]], bounds: &Bounds, resolution: usize) -> Cascade {
+    let margin = (bounds.max - bounds.min).max_element() * MARGIN;
+    let bounds = Bounds {
+        min: bounds.min - DVec2::splat(margin),
+        max: bounds.max + DVec2::splat(margin),
+    };
+    let extent = (bounds.max - bounds.min).max(DVec2::splat(1e-3));
+    let interior = (resolution as f64 - 2.0 * BORDER_TEXELS).max(1.0);
+    let texel_m = extent.x.max(extent.y) / interior;
+    let origin = bounds.min - DVec2::splat(BORDER_TEXELS * texel_m);
+    let columns = ((extent.x / texel_m).ceil() + 2.0 * BORDER_TEXELS) as usize;
+    let rows = ((extent.y / texel_m).ceil() + 2.0 * BORDER_TEXELS) as usize;
+    // Triangles in texel coordinates, with their row range, keeping only those over the map
+    // and not seen edge-on by the sun (those cover no texel centre: their neighbours in a
+    // closed mesh cast the shadow).
+    let in_texels: Vec<([DVec3; 3], usize, usize)> = triangles
+        .iter()
+        .filter_map(|t| {
+            let v = t.map(|p| {
+                let xy = (DVec2::new(p.x, p.y) - origin) / texel_m;
+                DVec3::new(xy.x, xy.y, p.z)
+            });
+            let area = (v[1] - v[0]).truncate().perp_dot((v[2] - v[0]).truncate());
+            let (lo, hi) = (v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2]));
+            let off_map = hi.x < 0.0 || hi.y < 0.0 || lo.x > columns as f64 || lo.y > rows as f64;
+            (area.abs() > 1e-12 && !off_map).then(|| {
+                let first = (lo.y - 0.5).ceil().max(0.0) as usize;
+                let last = ((hi.y - 0.5).floor().max(-1.0) + 1.0) as usize;
+                (v, first, last.min(rows))
+            })
+        })
+        .collect();
+    let mut depth = vec![f32::INFINITY; columns * rows];
+    depth
+        .par_chunks_mut(columns * BAND_ROWS)
+        .enumerate()
+        .for_each(|(band, texels)| {
+            let band_first = band * BAND_ROWS;
+            let band_last = band_first + texels.len() / columns;
+            for (v, first, last) in &in_texels {
+                let (row_from, row_to) = ((*first).max(band_first), (*last).min(band_last));
+                if row_from >= row_to {
+                    continue;
+                }
+                let [a, b, c] = *v;
+                let area = (b - a).truncate().perp_dot((c - a).truncate());
+                let lo_x = (a.x.min(b.x).min(c.x) - 0.5).ceil().max(0.0) as usize;
+                let hi_x = ((a.x.max(b.x).max(c.x) - 0.5).floor() + 1.0).clamp(0.0, columns as f64)
+                    as usize;
+                for row in row_from..row_to {
+                    let y = row as f64 + 0.5;
+                    for column in lo_x..hi_x {
+                        let p = DVec2::new(column as f64 + 0.5, y);
+                        // Barycentrics from the signed sub-areas; inclusive on every edge,
+                        // since a texel covered twice only takes the minimum twice.
+                        let l0 = (c - b).truncate().perp_dot(p - b.truncate()) / area;
+                        let l1 = (a - c).truncate().perp_dot(p - c.truncate()) / area;
+                        let l2 = 1.0 - l0 - l1;
+                        if l0 < -1e-9 || l1 < -1e-9 || l2 < -1e-9 {
+                            continue;
+                        }
+                        let z = (l0 * a.z + l1 * b.z + l2 * c.z) as f32;
+                        let texel = &mut texels[(row - band_first) * columns + column];
+                        if z < *texel {
+                            *texel = z;
+                        }
+                    }
+                }
+            }
+        });
+    Cascade {
+        origin,
+        texel_m,
+        columns,
+        rows,
+        depth,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Material;
+    use crate::raster::RasterTriangle;
+    use glam::Vec2;
+
+    /// A horizontal square of side 2 m at height `z` over the origin.
+    fn roof(z: f32) -> RasterScene {
+        let positions = vec![
+            Vec3::new(-1.0, -1.0, z),
+            Vec3::new(1.0, -1.0, z),
+            Vec3::new(1.0, 1.0, z),
+            Vec3::new(-1.0, 1.0, z),
+        ];
+        let triangle = |vertices| RasterTriangle {
+            vertices,
+            material: 0,
+            smooth: false,
+            water: false,
+        };
+        RasterScene {
+            positions,
+            normals: vec![Vec3::Z; 4],
+            uvs: vec![Vec2::ZERO; 4],
+            colours: vec![Vec3::ONE; 4],
+            water_depths: vec![0.0; 4],
+            triangles: vec![triangle([0, 1, 2]), triangle([0, 2, 3])],
+            materials: vec![Material::default_grey()],
+        }
+    }
+
+    /// Receivers: a grid over the ground z = −10 around the origin.
+    fn ground() -> Vec<Vec3> {
+        (0..=80)
+            .flat_map(|j| {
+                (0..=80).map(move |i| Vec3::new(i as f32 * 0.1 - 4.0, j as f32 * 0.1 - 4.0, -10.0))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_roof_shades_the_ground_where_the_sun_ray_meets_it() {
+        // Sun at 45° elevation from the east (+x): the roof's shadow on ground 10 m below is
+        // the square displaced by 10 m toward −x.
+        let to_sun = DVec3::new(1.0, 0.0, 1.0).normalize();
+        let mut receivers = ground();
+        receivers.iter_mut().for_each(|p| p.x -= 10.0);
+        let shadows = SunShadows::build(to_sun, &roof(0.0), &receivers, 256).unwrap();
+        let at = |x: f32, y: f32| shadows.sun_visibility(Vec3::new(x, y, -10.0), Vec3::Z);
+        assert_eq!(at(-10.0, 0.0), 0.0, "under the roof's shadow centre");
+        assert_eq!(at(-10.7, 0.6), 0.0);
+        assert_eq!(at(-12.0, 0.0), 1.0, "beyond its far edge");
+        assert_eq!(at(-8.0, 0.0), 1.0, "before its near edge");
+        assert_eq!(at(-10.0, 2.0), 1.0, "beside it");
+        assert_eq!(
+            at(0.0, 0.0),
+            1.0,
+            "right below the roof the sun comes from the side"
+        );
+        // The edge is soft over about a texel either side, and half lit on it.
+        let edge = at(-11.0, 0.0);
+        assert!(edge > 0.0 && edge < 1.0, "{edge}");
+        // The roof does not shadow itself.
+        assert_eq!(
+            shadows.sun_visibility(Vec3::new(0.3, 0.2, 0.0), Vec3::Z),
+            1.0
+        );
+    }
+
+    #[test]
+    fn nothing_is_built_without_sun_or_receivers_under_a_caster() {
+        let roof = roof(0.0);
+        assert!(SunShadows::build(DVec3::new(1.0, 0.0, -0.1), &roof, &ground(), 64).is_none());
+        let far: Vec<Vec3> = ground()
+            .iter()
+            .map(|p| *p + Vec3::new(500.0, 0.0, 0.0))
+            .collect();
+        assert!(SunShadows::build(DVec3::Z, &roof, &far, 64).is_none());
+        assert!(SunShadows::build(DVec3::Z, &roof, &ground(), 64).is_some());
+    }
+}

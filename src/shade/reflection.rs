@@ -1,0 +1,130 @@
+//! The meshes seen in the water: the mirrored view shaded like the direct one, and the lookup
+//! of a water sample's reflected radiance in it (docs/reflections.md).
+//!
+//! The mirrored G-buffer (`raster::mirror`: the meshes above the water mirrored about its
+//! level, scan-converted by the real camera at the same sample offset) holds, at pixel p,
+//! what a flat water sample at p reflects. A wave-tilted sample reflects along another
+//! direction r. Its lookup follows r from the water point W to the distance t of the mirrored
+//! geometry and projects the point reached, W + r_m·t (r_m: r through the mirror), into the
+//! mirrored image: for flat water that point is the mirrored geometry at p itself, so the
+//! flat mirror is exact, and for waves the offset in the image grows with the distance of the
+//! reflected object, as a tilted mirror's does, instead of being a fixed multiple of the
+//! tilt (the usual screen-space offset, which is right at one distance only). t is not known
+//! before the lookup: it starts at the distance of what the flat mirror sees at p (far away
+//! when that is sky) and is refined once with the distance at the pixel found. Where the
+//! lookup leaves the image or lands on no mesh, the sample reflects the sky, as without
+//! meshes.
+
+use crate::camera::PinholeCamera;
+use crate::radiometry::{Radiance, Rgb};
+use crate::raster::SunShadows;
+use crate::raster::gbuffer::{GBuffer, SurfaceKind};
+use crate::raster::mirror::{mirror_direction, mirror_point};
+use glam::{DVec3, Vec2, Vec3};
+use rayon::prelude::*;
+
+use super::Lighting;
+
+/// The distance a reflected ray is followed when the flat mirror at its pixel sees the sky
+/// [m]: far enough that the point reached projects where the direction's vanishing point is.
+const FAR_M: f64 = 1.0e5;
+
+/// The mirrored view of one sample offset, shaded.
+pub struct MirrorView<'a> {
+    /// The mirrored G-buffer (positions in mirrored render coordinates).
+    pub gbuffer: &'a GBuffer,
+    /// Radiance of each mirrored opaque sample toward the mirrored camera, row-major.
+    pub radiance: &'a [[f32; 3]],
+    pub camera: &'a PinholeCamera,
+    pub sample_offset: Vec2,
+}
+
+/// Shades every opaque sample of the mirrored G-buffer like the direct view (Lambertian under
+/// the sun and the sky, in the sun's shadow where `shadows` say so): the point is the mirror
+/// image of a real one, so it is shaded at the real position with the real normal.
+/// `level_render` is the water level in render coordinates.
+pub fn shade_mirror(
+    mirrored: &GBuffer,
+    lighting: &Lighting,
+    shadows: Option<&SunShadows>,
+    level_render: f32,
+    radiance: &mut [[f32; 3]],
+) {
+    radiance
+        .par_iter_mut()
+        .zip(mirrored.samples.par_iter())
+        .for_each(|(out, g)| {
+            *out = if g.kind == SurfaceKind::Opaque {
+                let position = mirror_point(g.position, level_render);
+                let normal = mirror_direction(g.normal);
+                let albedo = Rgb(g.albedo.as_dvec3().to_array());
+                let r = match shadows {
+                    None => lighting.surface(normal.as_dvec3(), albedo),
+                    Some(s) => lighting.surface_lit(
+                        normal.as_dvec3(),
+                        albedo,
+                        s.sun_visibility(position, normal) as f64,
+                    ),
+                };
+                r.rgb().to_f32()
+            } else {
+                [0.0; 3]
+            };
+        });
+}
+
+impl MirrorView<'_> {
+    /// The radiance a water sample at pixel (`x`, `y`), at render position `water`, sees
+    /// along the reflection of the unit view direction `view` about the unit normal
+    /// `normal`, or `None` where it sees the sky.
+    pub fn reflected_radiance(
+        &self,
+        x: u32,
+        y: u32,
+        water: Vec3,
+        view: DVec3,
+        normal: DVec3,
+    ) -> Option<Radiance> {
+        let reflected = view - normal * (2.0 * view.dot(normal));
+        if reflected.z <= 0.0 {
+            // Toward the water: no mesh above it is seen that way.
+            return None;
+        }
+        let along = mirror_direction(reflected.as_vec3()).as_dvec3();
+        let w = water.as_dvec3();
+        let distance_to =
+            |g: &crate::raster::gbuffer::GSample| (g.position.as_dvec3() - w).length();
+        let flat = self.gbuffer.at(x, y);
+        let t0 = if flat.kind == SurfaceKind::Opaque {
+            distance_to(flat)
+        } else {
+            FAR_M
+        };
+        let first = self.nearest_sample(w + along * t0)?;
+        let hit = self.gbuffer.at(first.0, first.1);
+        if hit.kind != SurfaceKind::Opaque {
+            return None;
+        }
+        // Refined with the distance of the geometry found; if that step falls off the mesh
+        // (an edge), the first hit stands.
+        let refined = self
+            .nearest_sample(w + along * distance_to(hit))
+            .filter(|&(i, j)| self.gbuffer.at(i, j).kind == SurfaceKind::Opaque)
+            .unwrap_or(first);
+        let rgb = self.radiance[(refined.1 * self.gbuffer.width + refined.0) as usize];
+        Some(Radiance(Rgb(rgb.map(f64::from))))
+    }
+
+    /// The pixel whose sample point (pixel corner + the pass's sample offset) is nearest to
+    /// where the render-space point `p` projects, or `None` outside the image or behind the
+    /// camera.
+    fn nearest_sample(&self, p: DVec3) -> Option<(u32, u32)> {
+        let (pixel, _) = self.camera.project(self.camera.position_site() + p)?;
+        let at = (pixel - self.sample_offset.as_dvec2()).round();
+        let inside = at.x >= 0.0
+            && at.y >= 0.0
+            && at.x < self.gbuffer.width as f64
+            && at.y < self.gbuffer.height as f64;
+        inside.then(|| (at.x as u32, at.y as u32))
+    }
+}
