@@ -11,9 +11,10 @@
 //! reflected object, as a tilted mirror's does, instead of being a fixed multiple of the
 //! tilt (the usual screen-space offset, which is right at one distance only). t is not known
 //! before the lookup: it starts at the distance of what the flat mirror sees at p (far away
-//! when that is sky) and is refined once with the distance at the pixel found. Where the
-//! lookup leaves the image or lands on no mesh, the sample reflects the sky, as without
-//! meshes.
+//! when that is sky) and is refined once with the distance at the pixel found; a surface
+//! found counts only if it lies on the reflected ray (within two pixel footprints), since
+//! the image may show there a surface the ray passes by. Where the lookup leaves the image
+//! or lands on no mesh, the sample reflects the sky, as without meshes.
 
 use crate::camera::PinholeCamera;
 use crate::radiometry::{Radiance, Rgb};
@@ -28,6 +29,11 @@ use super::Lighting;
 /// The distance a reflected ray is followed when the flat mirror at its pixel sees the sky
 /// [m]: far enough that the point reached projects where the direction's vanishing point is.
 const FAR_M: f64 = 1.0e5;
+
+/// How far from the reflected ray, in pixel footprints at the surface found, a hit of the
+/// lookup may lie: the lookup snaps to the nearest sample, half a pixel either way, and its
+/// one refinement of the distance leaves about as much again.
+const RAY_TOLERANCE_PX: f64 = 2.0;
 
 /// The mirrored view of one sample offset, shaded.
 pub struct MirrorView<'a> {
@@ -105,13 +111,27 @@ impl MirrorView<'_> {
         if hit.kind != SurfaceKind::Opaque {
             return None;
         }
-        // Refined with the distance of the geometry found; if that step falls off the mesh
-        // (an edge), the first hit stands.
-        let refined = self
-            .nearest_sample(w + along * distance_to(hit))
-            .filter(|&(i, j)| self.gbuffer.at(i, j).kind == SurfaceKind::Opaque)
-            .unwrap_or(first);
-        let rgb = self.radiance[(refined.1 * self.gbuffer.width + refined.0) as usize];
+        // Refined with the distance of the geometry found.
+        let refined = self.nearest_sample(w + along * distance_to(hit));
+        // The image holds one surface per pixel, not the scene: a pixel found this way can
+        // hold a surface the reflected ray does not meet (one in front of or behind it, seen
+        // past the ray's end). A hit counts only where its point lies on the ray, within
+        // `RAY_TOLERANCE_PX` pixel footprints of it; otherwise the ray is taken to leave
+        // for the sky.
+        let on_ray = |(i, j): (u32, u32)| {
+            let g = self.gbuffer.at(i, j);
+            if g.kind != SurfaceKind::Opaque {
+                return false;
+            }
+            let d = g.position.as_dvec3() - w;
+            let s = d.dot(along);
+            let footprint = g.position.as_dvec3().length() / self.camera.focal_px();
+            s > 0.0 && (d - along * s).length() <= RAY_TOLERANCE_PX * footprint
+        };
+        let found = refined
+            .filter(|&q| on_ray(q))
+            .or_else(|| Some(first).filter(|&q| on_ray(q)))?;
+        let rgb = self.radiance[(found.1 * self.gbuffer.width + found.0) as usize];
         Some(Radiance(Rgb(rgb.map(f64::from))))
     }
 
