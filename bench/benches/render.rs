@@ -154,5 +154,39 @@ fn waves(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, frame, setup, bathymetry, waves);
+/// The default scene with its meshes reflected in the water and casting shadows, against
+/// the same frame with both passes switched off (the water reflecting only the sky, no
+/// shadows: the renderer before them), and with the shadows alone.
+fn reflections(c: &mut Criterion) {
+    let settings = RenderSettings {
+        width: 1920,
+        height: 1080,
+        samples_per_pixel: 4,
+        time_s: 0.0,
+    };
+    let mut group = c.benchmark_group("reflections 1920x1080");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(30));
+    let scene = default_scene();
+    for (label, reflect, shadow) in [
+        ("neither pass", false, false),
+        ("shadows only", false, true),
+        ("reflections and shadows", true, true),
+    ] {
+        let mut prepared = prepare(&scene, &settings).unwrap();
+        if !reflect {
+            prepared.mirrored = None;
+        }
+        if !shadow {
+            prepared.shadow_sun = None;
+        }
+        group.bench_function(format!("frame, 4 samples per pixel, {label}"), |b| {
+            b.iter(|| render(&prepared, &settings, &|| {}))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, frame, setup, bathymetry, waves, reflections);
 criterion_main!(benches);

@@ -297,14 +297,25 @@ fn rasterize_cascade(triangles: &[[DVec3; 3]], bounds: &Bounds, resolution: usiz
             })
         })
         .collect();
+    // Each band's triangles, binned once (in triangle order, though the minimum would not
+    // mind the order).
+    let mut bins: Vec<Vec<u32>> = vec![Vec::new(); rows.div_ceil(BAND_ROWS)];
+    for (index, (_, first, last)) in in_texels.iter().enumerate() {
+        if first < last {
+            for bin in &mut bins[first / BAND_ROWS..=(last - 1) / BAND_ROWS] {
+                bin.push(index as u32);
+            }
+        }
+    }
     let mut depth = vec![f32::INFINITY; columns * rows];
     depth
         .par_chunks_mut(columns * BAND_ROWS)
+        .zip(bins.par_iter())
         .enumerate()
-        .for_each(|(band, texels)| {
+        .for_each(|(band, (texels, bin))| {
             let band_first = band * BAND_ROWS;
             let band_last = band_first + texels.len() / columns;
-            for (v, first, last) in &in_texels {
+            for (v, first, last) in bin.iter().map(|&k| &in_texels[k as usize]) {
                 let (row_from, row_to) = ((*first).max(band_first), (*last).min(band_last));
                 if row_from >= row_to {
                     continue;
