@@ -454,21 +454,14 @@ pub fn render(
     let mut mirror = prepared
         .mirrored
         .as_ref()
-        .map(|_| MirrorPass::new(settings));
+        .map(|_| RasterTarget::new(settings.width, settings.height));
     let mut shadows: Option<SunShadows> = None;
     for (pass, offset) in offsets.into_iter().enumerate() {
         gbuffer_pass(prepared, settings, offset, &mut target, progress);
         // The mirrored view, only where the pass sees water.
         let reflecting = match (&prepared.mirrored, &mut mirror) {
             (Some(geometry), Some(m)) if sees_water(&target.gbuffer) => {
-                raster::render_gbuffer_into(
-                    geometry,
-                    &prepared.camera,
-                    offset,
-                    None,
-                    &mut m.target,
-                    &|| {},
-                );
+                raster::render_gbuffer_into(geometry, &prepared.camera, offset, None, m, &|| {});
                 Some(m)
             }
             _ => None,
@@ -480,7 +473,7 @@ pub fn render(
         {
             let receivers = shadow_receivers(
                 &target.gbuffer,
-                reflecting.as_deref().map(|m| &m.target.gbuffer),
+                reflecting.as_deref().map(|m| &m.gbuffer),
                 prepared.level_render,
             );
             shadows = SunShadows::build(
@@ -490,20 +483,13 @@ pub fn render(
                 shadow_map_resolution(settings),
             );
         }
-        let view = reflecting.map(|m| {
-            shade::reflection::shade_mirror(
-                &m.target.gbuffer,
-                &prepared.lighting,
-                shadows.as_ref(),
-                prepared.level_render,
-                &mut m.radiance,
-            );
-            shade::MirrorView {
-                gbuffer: &m.target.gbuffer,
-                radiance: &m.radiance,
-                camera: &prepared.camera,
-                sample_offset: offset,
-            }
+        let view = reflecting.map(|m| shade::MirrorView {
+            gbuffer: &m.gbuffer,
+            camera: &prepared.camera,
+            sample_offset: offset,
+            lighting: &prepared.lighting,
+            shadows: shadows.as_ref(),
+            level_render: prepared.level_render,
         });
         shade::shade_into_with(
             &target.gbuffer,
@@ -520,21 +506,6 @@ pub fn render(
         );
     }
     image
-}
-
-/// The reflection pass's buffers, reused from one sample offset to the next.
-struct MirrorPass {
-    target: RasterTarget,
-    radiance: Vec<[f32; 3]>,
-}
-
-impl MirrorPass {
-    fn new(settings: &RenderSettings) -> MirrorPass {
-        MirrorPass {
-            target: RasterTarget::new(settings.width, settings.height),
-            radiance: vec![[0.0; 3]; settings.width as usize * settings.height as usize],
-        }
-    }
 }
 
 fn sees_water(gbuffer: &GBuffer) -> bool {

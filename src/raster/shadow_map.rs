@@ -322,23 +322,52 @@ fn rasterize_cascade(triangles: &[[DVec3; 3]], bounds: &Bounds, resolution: usiz
                 }
                 let [a, b, c] = *v;
                 let area = (b - a).truncate().perp_dot((c - a).truncate());
-                let lo_x = (a.x.min(b.x).min(c.x) - 0.5).ceil().max(0.0) as usize;
-                let hi_x = ((a.x.max(b.x).max(c.x) - 0.5).floor() + 1.0).clamp(0.0, columns as f64)
-                    as usize;
+                // Barycentrics λ_k(x, y) = (α_k x + β_k y + γ_k) / area from the signed
+                // sub-areas, and the depth as a plane z = z_x x + z_y y + z_0: per row, the
+                // span where every λ_k ≥ 0 (inclusive on every edge, since a texel covered
+                // twice only takes the minimum twice) is found in closed form, and only its
+                // texels are visited.
+                let edge = |p: DVec3, q: DVec3| {
+                    // (q − p) × (x − p) as α x + β y + γ.
+                    let d = (q - p).truncate();
+                    (-d.y / area, d.x / area, (d.y * p.x - d.x * p.y) / area)
+                };
+                let lambdas = [edge(b, c), edge(c, a), edge(a, b)];
+                let depth_at = |x: f64, y: f64| {
+                    let l: [f64; 3] = lambdas.map(|(al, be, ga)| al * x + be * y + ga);
+                    l[0] * a.z + l[1] * b.z + l[2] * c.z
+                };
                 for row in row_from..row_to {
                     let y = row as f64 + 0.5;
-                    for column in lo_x..hi_x {
-                        let p = DVec2::new(column as f64 + 0.5, y);
-                        // Barycentrics from the signed sub-areas; inclusive on every edge,
-                        // since a texel covered twice only takes the minimum twice.
-                        let l0 = (c - b).truncate().perp_dot(p - b.truncate()) / area;
-                        let l1 = (a - c).truncate().perp_dot(p - c.truncate()) / area;
-                        let l2 = 1.0 - l0 - l1;
-                        if l0 < -1e-9 || l1 < -1e-9 || l2 < -1e-9 {
-                            continue;
+                    let (mut lo, mut hi) = (0.5f64, columns as f64 - 0.5);
+                    for &(al, be, ga) in &lambdas {
+                        let at_zero = be * y + ga;
+                        if al.abs() < 1e-300 {
+                            if at_zero < -1e-9 {
+                                hi = f64::NEG_INFINITY;
+                            }
+                        } else if al > 0.0 {
+                            lo = lo.max((-1e-9 - at_zero) / al);
+                        } else {
+                            hi = hi.min((-1e-9 - at_zero) / al);
                         }
-                        let z = (l0 * a.z + l1 * b.z + l2 * c.z) as f32;
-                        let texel = &mut texels[(row - band_first) * columns + column];
+                    }
+                    if lo > hi || lo.is_nan() || hi.is_nan() {
+                        continue;
+                    }
+                    let first_column = (lo - 0.5).ceil().max(0.0) as usize;
+                    let last_column =
+                        ((hi - 0.5).floor() + 1.0).clamp(0.0, columns as f64) as usize;
+                    let z0 = depth_at(0.5, y);
+                    let dz = depth_at(1.5, y) - z0;
+                    let texels_row = &mut texels[(row - band_first) * columns..][..columns];
+                    for (column, texel) in texels_row
+                        .iter_mut()
+                        .enumerate()
+                        .take(last_column)
+                        .skip(first_column)
+                    {
+                        let z = (z0 + dz * column as f64) as f32;
                         if z < *texel {
                             *texel = z;
                         }

@@ -1,5 +1,5 @@
-//! The meshes seen in the water: the mirrored view shaded like the direct one, and the lookup
-//! of a water sample's reflected radiance in it (docs/reflections.md).
+//! The meshes seen in the water: the lookup of a water sample's reflected radiance in the
+//! mirrored view, shaded like the direct one (docs/reflections.md).
 //!
 //! The mirrored G-buffer (`raster::mirror`: the meshes above the water mirrored about its
 //! level, scan-converted by the real camera at the same sample offset) holds, at pixel p,
@@ -19,10 +19,9 @@
 use crate::camera::PinholeCamera;
 use crate::radiometry::{Radiance, Rgb};
 use crate::raster::SunShadows;
-use crate::raster::gbuffer::{GBuffer, SurfaceKind};
+use crate::raster::gbuffer::{GBuffer, GSample, SurfaceKind};
 use crate::raster::mirror::{mirror_direction, mirror_point};
 use glam::{DVec3, Vec2, Vec3};
-use rayon::prelude::*;
 
 use super::Lighting;
 
@@ -35,48 +34,16 @@ const FAR_M: f64 = 1.0e5;
 /// one refinement of the distance leaves about as much again.
 const RAY_TOLERANCE_PX: f64 = 2.0;
 
-/// The mirrored view of one sample offset, shaded.
+/// The mirrored view of one sample offset, shaded where a water sample looks it up.
 pub struct MirrorView<'a> {
     /// The mirrored G-buffer (positions in mirrored render coordinates).
     pub gbuffer: &'a GBuffer,
-    /// Radiance of each mirrored opaque sample toward the mirrored camera, row-major.
-    pub radiance: &'a [[f32; 3]],
     pub camera: &'a PinholeCamera,
     pub sample_offset: Vec2,
-}
-
-/// Shades every opaque sample of the mirrored G-buffer like the direct view (Lambertian under
-/// the sun and the sky, in the sun's shadow where `shadows` say so): the point is the mirror
-/// image of a real one, so it is shaded at the real position with the real normal.
-/// `level_render` is the water level in render coordinates.
-pub fn shade_mirror(
-    mirrored: &GBuffer,
-    lighting: &Lighting,
-    shadows: Option<&SunShadows>,
-    level_render: f32,
-    radiance: &mut [[f32; 3]],
-) {
-    radiance
-        .par_iter_mut()
-        .zip(mirrored.samples.par_iter())
-        .for_each(|(out, g)| {
-            *out = if g.kind == SurfaceKind::Opaque {
-                let position = mirror_point(g.position, level_render);
-                let normal = mirror_direction(g.normal);
-                let albedo = Rgb(g.albedo.as_dvec3().to_array());
-                let r = match shadows {
-                    None => lighting.surface(normal.as_dvec3(), albedo),
-                    Some(s) => lighting.surface_lit(
-                        normal.as_dvec3(),
-                        albedo,
-                        s.sun_visibility(position, normal) as f64,
-                    ),
-                };
-                r.rgb().to_f32()
-            } else {
-                [0.0; 3]
-            };
-        });
+    pub lighting: &'a Lighting,
+    pub shadows: Option<&'a SunShadows>,
+    /// The water level in render coordinates.
+    pub level_render: f32,
 }
 
 impl MirrorView<'_> {
@@ -131,8 +98,29 @@ impl MirrorView<'_> {
         let found = refined
             .filter(|&q| on_ray(q))
             .or_else(|| Some(first).filter(|&q| on_ray(q)))?;
-        let rgb = self.radiance[(found.1 * self.gbuffer.width + found.0) as usize];
-        Some(Radiance(Rgb(rgb.map(f64::from))))
+        Some(self.shade(self.gbuffer.at(found.0, found.1)))
+    }
+
+    /// A mirrored opaque sample shaded like the direct view (Lambertian under the sun and the
+    /// sky, in the sun's shadow where the maps say so). The point is the mirror image of a
+    /// real one, so it is shaded at the real position with the real normal. Shading only the
+    /// samples a water sample finds, when it finds them, skips the mirrored surfaces that no
+    /// water sees (most of the mirrored terrain, behind the real one).
+    fn shade(&self, g: &GSample) -> Radiance {
+        let position = mirror_point(g.position, self.level_render);
+        let normal = mirror_direction(g.normal);
+        let albedo = Rgb(g.albedo.as_dvec3().to_array());
+        let r = match self.shadows {
+            None => self.lighting.surface(normal.as_dvec3(), albedo),
+            Some(s) => self.lighting.surface_lit(
+                normal.as_dvec3(),
+                albedo,
+                s.sun_visibility(position, normal) as f64,
+            ),
+        };
+        // The direct view keeps its radiance in f32: so does the mirrored one, so that a flat
+        // mirror reflects exactly the pole the image shows.
+        Radiance(Rgb(r.rgb().to_f32().map(f64::from)))
     }
 
     /// The pixel whose sample point (pixel corner + the pass's sample offset) is nearest to
@@ -145,6 +133,6 @@ impl MirrorView<'_> {
             && at.y >= 0.0
             && at.x < self.gbuffer.width as f64
             && at.y < self.gbuffer.height as f64;
-        inside.then(|| (at.x as u32, at.y as u32))
+        inside.then_some((at.x as u32, at.y as u32))
     }
 }
