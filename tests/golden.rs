@@ -4,7 +4,9 @@
 //! The stages that exist are covered: the flat lake with each water model and sky-light
 //! method, the spectral mode, the paper's Fig. 5 scenes (clear and overcast skies, 1 m and
 //! 8 m, two waters), the surveyed bay (exact and flat bottom), and waves (wind on the lake,
-//! swell and wind on the bay). Montage and depth maps get their cases when they exist.
+//! swell and wind on the bay). Every case has meshes (the shore, the pier, the bay's land
+//! faces), so every case also covers their reflection in the water and their shadows
+//! (docs/reflections.md). Montage and depth maps get their cases when they exist.
 //!
 //! On failure the actual image, an amplified difference and a FLIP heat map are written to
 //! `target/golden/<case>/`. `BLESS=1 cargo test --test golden` rewrites the references
