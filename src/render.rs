@@ -13,6 +13,7 @@ use crate::load::{
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
 use crate::raster::{self, RasterScene, RasterTarget, SunShadows, WaterPlane};
 use crate::scene::{BathymetrySpec, BottomPath, Scene};
+use crate::shade::wave_jets::PixelWaveJets;
 use crate::shade::{self, FrameLighting, Lighting, SpectralLighting, SunOnWater};
 use crate::sky::glint::cox_munk_slope_variance;
 use crate::waves::filter_bank::FilterBank;
@@ -20,6 +21,8 @@ use crate::waves::spectrum::{WindError, wind_speed_at_height, wind_waves};
 use crate::waves::stokes::{StokesWave, WaveError};
 use glam::{DVec3, Vec2, Vec3};
 use std::time::{Duration, Instant};
+
+pub mod lens_warp;
 
 /// Image size, sampling and time for one render (the scene's `[output]`, possibly
 /// overridden).
@@ -87,7 +90,12 @@ pub struct PreparedBathymetry {
 /// A scene made ready to render: meshes loaded and placed, the TIN built, waves set up,
 /// per-frame lighting computed.
 pub struct PreparedScene {
+    /// The camera the rasterizer and the shading use: linear (k1 = 0). It is the photo's
+    /// camera itself when that has no distortion, else the undistorted cover of its frame,
+    /// whose image `render` resamples to `photo_camera`'s pixels.
     pub camera: PinholeCamera,
+    /// The camera of the output image (the scene's, at the settings' size, with k1).
+    pub photo_camera: PinholeCamera,
     pub geometry: RasterScene,
     pub lighting: Lighting,
     /// The flat, unbounded water plane of a scene without bathymetry (whose water is the
@@ -107,6 +115,8 @@ pub struct PreparedScene {
     /// The whole surface's mean-square slope from the wind (Cox–Munk), when there is wind.
     pub wind_slope_variance: Option<f64>,
     pub refractive_index: f64,
+    /// The water surface's level in the site frame [m].
+    pub water_level_m: f64,
     /// The water level in render coordinates [m].
     pub level_render: f32,
     /// The opaque meshes' parts above the water, mirrored about its level (render
@@ -123,6 +133,12 @@ pub struct PreparedScene {
 }
 
 impl PreparedScene {
+    /// Units of work `render` reports through its progress callback: `progress_total` for
+    /// the image actually rasterized (the undistorted cover when the lens distorts).
+    pub fn progress_total(&self, settings: &RenderSettings) -> u64 {
+        settings.samples_per_pixel as u64 * raster::band_count(self.camera.height())
+    }
+
     /// How this frame's water reflects the sun.
     pub fn sun_on_water(&self) -> SunOnWater {
         if self.waves.is_empty() && self.wind_slope_variance.is_none() {
@@ -137,21 +153,34 @@ impl PreparedScene {
 /// lighting.
 pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene, RenderError> {
     let start = Instant::now();
-    let c = &scene.camera;
-    let camera = PinholeCamera::look_at(
-        c.position_m,
-        c.look_at_m,
-        c.up,
-        c.fov_y_deg,
-        settings.width,
-        settings.height,
-    )
-    .map_err(|source| RenderError::Camera {
+    let camera_error = |source| RenderError::Camera {
         path: scene.source.clone(),
         source,
-    })?;
+    };
+    let photo_camera = scene
+        .camera
+        .camera(settings.width, settings.height)
+        .map_err(camera_error)?;
+    // The rasterizer projects linearly: a lens with k1 ≠ 0 is drawn through a linear camera
+    // covering its frame and resampled at the end (`lens_warp`); k1 = 0 draws directly.
+    let camera = photo_camera
+        .undistorted_cover(lens_warp::MARGIN_PX)
+        .map_err(camera_error)?;
     let mut models: Vec<Model> = Vec::with_capacity(scene.meshes.len());
     let mut warnings = Vec::new();
+    if let crate::scene::CameraSpec::Calibrated(p) = &scene.camera
+        && (p.width, p.height) != (settings.width, settings.height)
+    {
+        warnings.push(format!(
+            "{}: [camera]: calibrated at {}×{}, rendered at {}×{}: focal length and principal point scaled by {:.4}",
+            scene.source.display(),
+            p.width,
+            p.height,
+            settings.width,
+            settings.height,
+            settings.width as f64 / p.width as f64
+        ));
+    }
     for spec in &scene.meshes {
         let options = LoadOptions {
             obj_up_axis: spec.up_axis,
@@ -252,6 +281,7 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
     }
     Ok(PreparedScene {
         camera,
+        photo_camera,
         geometry,
         lighting,
         level_render,
@@ -269,6 +299,7 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         wave_depth_m,
         wind_slope_variance,
         refractive_index: scene.water.refractive_index,
+        water_level_m: scene.water.level_m,
         warnings,
         mesh_stats: models.iter().map(|m| m.stats).collect(),
         load_time: start.elapsed(),
@@ -399,6 +430,17 @@ pub fn gbuffer_pass(
     target: &mut RasterTarget,
     progress: &(dyn Fn() + Sync),
 ) {
+    scan_convert(prepared, offset, target, progress);
+    resolve_water(prepared, settings, None, target);
+}
+
+/// Scan conversion of the geometry and the water for one sample offset.
+fn scan_convert(
+    prepared: &PreparedScene,
+    offset: Vec2,
+    target: &mut RasterTarget,
+    progress: &(dyn Fn() + Sync),
+) {
     raster::render_gbuffer_into(
         &prepared.geometry,
         &prepared.camera,
@@ -407,6 +449,16 @@ pub fn gbuffer_pass(
         target,
         progress,
     );
+}
+
+/// The water samples' bumped normals (from the frame's per-pixel `wave_jets` when given,
+/// else summed per sample) and their bottom points along the refracted rays.
+fn resolve_water(
+    prepared: &PreparedScene,
+    settings: &RenderSettings,
+    wave_jets: Option<&PixelWaveJets>,
+    target: &mut RasterTarget,
+) {
     shade::wave_normals::bump_water_normals(
         &mut target.gbuffer,
         &prepared.camera,
@@ -414,6 +466,7 @@ pub fn gbuffer_pass(
         &prepared.wind_bank,
         prepared.wind_slope_variance,
         settings.time_s,
+        wave_jets,
     );
     let bottom = prepared.bathymetry.as_ref().and_then(|b| b.bottom.as_ref());
     let first_hit = |origin: DVec3, direction: DVec3| {
@@ -441,23 +494,34 @@ pub fn gbuffer_pass(
 
 /// Renders the prepared scene: one G-buffer + shade pass per sample offset, averaged.
 /// `progress` is called once per finished band of each pass (see `progress_total`).
+/// With lens distortion the passes draw the undistorted cover (`prepared.camera`) and the
+/// average is resampled to the photo camera's pixels.
 pub fn render(
     prepared: &PreparedScene,
     settings: &RenderSettings,
     progress: &(dyn Fn() + Sync),
 ) -> HdrImage {
-    let mut image = HdrImage::new(settings.width, settings.height);
+    let (width, height) = (prepared.camera.width(), prepared.camera.height());
+    let mut image = HdrImage::new(width, height);
     let offsets = raster::sample_offsets(settings.samples_per_pixel);
     let weight = 1.0 / offsets.len() as f32;
     // One set of raster buffers for every pass: no allocation per pass.
-    let mut target = RasterTarget::new(settings.width, settings.height);
+    let mut target = RasterTarget::new(width, height);
+    // With several samples per pixel, the waves are summed once per pixel, where the first
+    // pass sees water, and extrapolated to the pixel's samples (`shade::wave_jets`).
+    let use_jets = offsets.len() > 1 && prepared.sun_on_water() == SunOnWater::Glint;
+    let mut wave_jets = None;
     let mut mirror = prepared
         .mirrored
         .as_ref()
-        .map(|_| RasterTarget::new(settings.width, settings.height));
+        .map(|_| RasterTarget::new(width, height));
     let mut shadows: Option<SunShadows> = None;
     for (pass, offset) in offsets.into_iter().enumerate() {
-        gbuffer_pass(prepared, settings, offset, &mut target, progress);
+        scan_convert(prepared, offset, &mut target, progress);
+        if use_jets && wave_jets.is_none() {
+            wave_jets = Some(self::wave_jets(prepared, settings, &target.gbuffer));
+        }
+        resolve_water(prepared, settings, wave_jets.as_ref(), &mut target);
         // The mirrored view, only where the pass sees water.
         let reflecting = match (&prepared.mirrored, &mut mirror) {
             (Some(geometry), Some(m)) if sees_water(&target.gbuffer) => {
@@ -480,7 +544,7 @@ pub fn render(
                 to_sun,
                 &prepared.geometry,
                 &receivers,
-                shadow_map_resolution(settings),
+                shadow_map_resolution(width, height),
             );
         }
         let view = reflecting.map(|m| shade::MirrorView {
@@ -505,7 +569,28 @@ pub fn render(
             &mut image.pixels,
         );
     }
-    image
+    if prepared.photo_camera.is_linear() {
+        image
+    } else {
+        lens_warp::distort(&image, &prepared.camera, &prepared.photo_camera)
+    }
+}
+
+/// The frame's per-pixel wave jets, for the pixels whose sample in `gbuffer` is water.
+pub fn wave_jets(
+    prepared: &PreparedScene,
+    settings: &RenderSettings,
+    gbuffer: &GBuffer,
+) -> PixelWaveJets {
+    PixelWaveJets::compute(
+        gbuffer,
+        &prepared.camera,
+        prepared.water_level_m,
+        &prepared.explicit_bank,
+        &prepared.wind_bank,
+        prepared.wind_slope_variance,
+        settings.time_s,
+    )
 }
 
 fn sees_water(gbuffer: &GBuffer) -> bool {
@@ -535,6 +620,6 @@ fn shadow_receivers(direct: &GBuffer, mirrored: Option<&GBuffer>, level_render: 
 
 /// Texels on a side of each shadow cascade: the image's larger side, so a cascade's texel is
 /// about a pixel's footprint across the receivers it covers, within [512, 2048].
-fn shadow_map_resolution(settings: &RenderSettings) -> usize {
-    (settings.width.max(settings.height) as usize).clamp(512, 2048)
+fn shadow_map_resolution(width: u32, height: u32) -> usize {
+    (width.max(height) as usize).clamp(512, 2048)
 }

@@ -7,6 +7,7 @@ pub mod reflection;
 pub mod spectral;
 pub mod surface;
 pub mod water;
+pub mod wave_jets;
 pub mod wave_normals;
 
 use crate::camera::PinholeCamera;
