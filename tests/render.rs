@@ -55,6 +55,8 @@ fn mean_over(image: &HdrImage, mask: &[bool]) -> [f64; 3] {
 fn the_default_scene_shows_blue_water_shore_and_sky() {
     let scene = aquatint::scene::load_scene(&default_scene_path()).unwrap();
     let (image, water) = render_with_water_mask(&scene, &SMALL);
+    // The water that reflects the sky is blue (where it reflects the pier it is brown).
+    let (_, sky_water) = common::render_with_sky_reflecting_water_mask(&scene, &SMALL);
     let water_share = water.iter().filter(|&&w| w).count() as f64 / water.len() as f64;
     assert!(
         (0.2..0.8).contains(&water_share),
@@ -63,10 +65,15 @@ fn the_default_scene_shows_blue_water_shore_and_sky() {
     let bluer = image
         .pixels
         .iter()
-        .zip(&water)
+        .zip(&sky_water)
         .filter(|(p, w)| **w && p[2] > p[0])
         .count();
-    let total = water.iter().filter(|&&w| w).count();
+    let total = sky_water.iter().filter(|&&w| w).count();
+    let all_water = water.iter().filter(|&&w| w).count();
+    assert!(
+        total as f64 > 0.5 * all_water as f64,
+        "{total} of {all_water} water pixels reflect the sky"
+    );
     assert!(
         bluer as f64 >= 0.99 * total as f64,
         "{bluer} of {total} water pixels are bluer than red"
@@ -165,7 +172,10 @@ fn a_spectral_render_agrees_with_the_rgb_render_of_rgb_defined_water() {
     let rgb_scene = aquatint::scene::load_scene(&default_scene_path()).unwrap();
     let mut spectral_scene = rgb_scene.clone();
     spectral_scene.output.spectral_bands = 12;
-    let (rgb, water) = render_with_water_mask(&rgb_scene, &SMALL);
+    // Over the water that reflects the sky: where it reflects the pier's black underside
+    // only the dim water-leaving light remains, whose red is a small difference of large
+    // band contributions (out of gamut, −19 against +3 in RGB at one such pixel).
+    let (rgb, water) = common::render_with_sky_reflecting_water_mask(&rgb_scene, &SMALL);
     let (spectral, _) = render_with_water_mask(&spectral_scene, &SMALL);
     let (rgb_mean, spectral_mean) = (mean_over(&rgb, &water), mean_over(&spectral, &water));
     for c in 0..3 {

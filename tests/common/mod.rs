@@ -26,6 +26,35 @@ pub fn render_with_water_mask(scene: &Scene, settings: &RenderSettings) -> (HdrI
     (image, water)
 }
 
+/// The linear image and, per pixel, whether the pixel centre sees water that reflects the
+/// sky: water whose flat mirror (the mirrored meshes at the same pixel, docs/reflections.md)
+/// shows no mesh. Water reflecting the pier is brown, not blue, and under the pier's black
+/// underside only its dim water-leaving light remains.
+#[allow(dead_code)]
+pub fn render_with_sky_reflecting_water_mask(
+    scene: &Scene,
+    settings: &RenderSettings,
+) -> (HdrImage, Vec<bool>) {
+    let (image, water) = render_with_water_mask(scene, settings);
+    let prepared = prepare(scene, settings).unwrap();
+    let Some(mirrored) = &prepared.mirrored else {
+        return (image, water);
+    };
+    let reflection = render_gbuffer(
+        mirrored,
+        &prepared.camera,
+        sample_offsets(1)[0],
+        None,
+        &|| {},
+    );
+    let mask = water
+        .iter()
+        .zip(&reflection.samples)
+        .map(|(&w, m)| w && m.kind == SurfaceKind::Sky)
+        .collect();
+    (image, mask)
+}
+
 /// The render of `prepared` on a pool of `threads` worker threads.
 #[allow(dead_code)] // not every test file that includes this module renders on pools
 pub fn render_on_threads(
