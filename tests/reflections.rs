@@ -408,59 +408,92 @@ fn a_box_casts_a_shadow_of_the_length_its_height_and_the_suns_elevation_give() {
 
 #[test]
 fn on_water_a_shadow_takes_the_suns_terms_away_and_keeps_the_skys() {
+    // The box stands in water 3 m deep. Its shadow on the surface covers x ∈ [−1 − L, −1],
+    // y ∈ [−1, 1] (L = 3 m / tan 30°). The sun light reaching the bottom point under a
+    // surface point W entered the water at E, z_d·tan θ₀′ toward the sun (east) from that
+    // bottom point, so the bottom's shadow is the surface's displaced west by that much.
+    // Each case is a surface point W, with the surface's and the bottom's sun known from
+    // this geometry, 0.25 m or more from every shadow edge.
     let (scene, _) = shadow_scene("box-in-water", false);
     let prepared = prepare(&scene, &SHADOW_SETTINGS).unwrap();
     let image = render(&prepared, &SHADOW_SETTINGS, &|| {});
     let frame = rgb_frame(&prepared);
     let camera = &prepared.camera;
-    let water = |x: u32, y: u32, sun_visibility: f64| {
+    let n = scene.water.refractive_index;
+    let depth = 3.0;
+    let length = 3.0 / 30f64.to_radians().tan();
+    let in_surface_shadow = |p: DVec3| {
+        let shadow = (-1.0 - length..=-1.0).contains(&p.x) && (-1.0..=1.0).contains(&p.y);
+        let in_box = (-1.0..=1.0).contains(&p.x) && (-1.0..=1.0).contains(&p.y);
+        shadow || in_box
+    };
+    // Snell at the flat surface for the sun (zenith 60°, from the east): the refracted sun
+    // travels west and down.
+    let sin_sun = 60f64.to_radians().sin() / n;
+    let sun_travel = DVec3::new(-sin_sun, 0.0, -(1.0 - sin_sun * sin_sun).sqrt());
+    let mut kinds = Vec::new();
+    for plan in [
+        DVec2::new(-3.6, 4.0), // both lit
+        DVec2::new(-5.5, 0.0), // both in shadow
+        DVec2::new(-7.7, 0.0), // the surface lit, its bottom in the displaced shadow
+        DVec2::new(-1.3, 0.0), // the surface in shadow, its bottom lit past the box
+    ] {
+        let w = DVec3::new(plan.x, plan.y, 0.0);
+        let (pixel, _) = camera.project(w).unwrap();
+        let (x, y) = (pixel.x as u32, pixel.y as u32);
+        // The sample's own surface point, at its pixel centre.
         let view = camera.ray_direction(DVec2::new(x as f64 + 0.5, y as f64 + 0.5));
+        let w = camera.position_site() + view * (-camera.position_site().z / view.z);
+        let down = fresnel::refract(view, DVec3::Z, n).unwrap();
+        let bottom = w + down * (depth / -down.z);
+        let entry = bottom - sun_travel * (depth / -sun_travel.z);
+        let (surface_lit, bottom_lit) = (!in_surface_shadow(w), !in_surface_shadow(entry));
+        kinds.push((surface_lit, bottom_lit));
         let occlusion = Occlusion {
-            sun_visibility,
+            sun_visibility: if surface_lit { 1.0 } else { 0.0 },
+            sun_visibility_bottom: if bottom_lit { 1.0 } else { 0.0 },
             reflected_mesh: None,
         };
-        let terms = water_terms_occluded(
+        // A flat surface: the projected-area weight is 1.
+        let expected = water_terms_occluded(
             frame,
             view,
             DVec3::Z,
-            3.0,
+            depth,
             SunReflection::Mirror,
             None,
             occlusion,
-        );
-        // A flat surface: the projected-area weight is 1.
-        terms.total().rgb().0
-    };
-    let length = 3.0 / 30f64.to_radians().tan();
-    let inside = (
-        column_of(&prepared, DVec3::new(-1.0 - 0.5 * length, 0.0, 0.0)) as u32,
-        row_of(&prepared, DVec3::new(0.0, 0.0, 0.0)) as u32,
-    );
-    let outside = (
-        column_of(&prepared, DVec3::new(-1.0 - 0.5 * length, 4.0, 0.0)) as u32,
-        row_of(&prepared, DVec3::new(-1.0 - 0.5 * length, 4.0, 0.0)) as u32,
-    );
-    for ((x, y), visibility) in [(inside, 0.0), (outside, 1.0)] {
-        let expected = water(x, y, visibility);
+        )
+        .total()
+        .rgb()
+        .0;
         let actual = at(&image, x, y);
         for c in 0..3 {
             assert!(
                 (actual[c] as f64 / expected[c] - 1.0).abs() < 1e-5,
-                "({x}, {y}) channel {c}: {} vs {}",
+                "W = {w:?} (surface lit {surface_lit}, bottom lit {bottom_lit}) channel {c}: {} vs {}",
                 actual[c],
                 expected[c]
             );
         }
     }
-    let (shadowed, lit) = (
-        at(&image, inside.0, inside.1),
-        at(&image, outside.0, outside.1),
+    assert_eq!(
+        kinds,
+        [(true, true), (false, false), (true, false), (false, true)],
+        "the cases cover every combination"
     );
+    // The sun's terms are most of the light, the sky's remain in the shadow.
+    let lum = |p: DVec2| {
+        let (px, _) = camera.project(DVec3::new(p.x, p.y, 0.0)).unwrap();
+        luminance(at(&image, px.x as u32, px.y as u32))
+    };
+    let (lit, shadowed) = (lum(DVec2::new(-3.6, 4.0)), lum(DVec2::new(-5.5, 0.0)));
+    assert!(shadowed < 0.5 * lit, "{shadowed} vs {lit}");
+    assert!(shadowed > 0.0, "the sky's terms stay");
     assert!(
-        luminance(shadowed) < 0.5 * luminance(lit),
-        "{shadowed:?} vs {lit:?}"
+        lum(DVec2::new(-7.7, 0.0)) < lit,
+        "a shadow on the bottom darkens the view"
     );
-    assert!(luminance(shadowed) > 0.0, "the sky's terms stay");
 }
 
 #[test]

@@ -125,6 +125,15 @@ impl Lighting {
         sun.is_above_horizon().then(|| sun.direction())
     }
 
+    /// The frame of the water's optics and the refracted sun (every spectral band group
+    /// shares the refractive index, hence the refracted directions).
+    fn first_frame(&self) -> &FrameLighting {
+        match self {
+            Lighting::Rgb(f) => f,
+            Lighting::Spectral(s) => s.first_frame(),
+        }
+    }
+
     /// Adds a note on a term the frame skips.
     pub fn add_note(&mut self, note: String) {
         match self {
@@ -184,6 +193,30 @@ pub fn shade_into(
         weight,
         accumulator,
     );
+}
+
+/// The share of the sun reaching the bottom point that the surface point `water` (render
+/// coordinates) shows along the unit view `view`, `depth_m` below it: the surface's
+/// visibility at the point where the refracted sun ray to that bottom point entered the
+/// water. The bottom point is taken on the flat surface's refracted ray, r = z_d/μ (the
+/// waves' tilt moves it by a fraction of the depth); the entry point is z_d/μ₀′ back along
+/// the refracted sun. `None` where there is no bottom to light (infinite depth, no sun in
+/// the water).
+fn bottom_sun_visibility(
+    shadows: &SunShadows,
+    frame: &FrameLighting,
+    water: Vec3,
+    view: DVec3,
+    depth_m: f64,
+) -> Option<f64> {
+    if !depth_m.is_finite() || frame.mu_sun_refracted <= 0.0 {
+        return None;
+    }
+    let refracted =
+        crate::optics::fresnel::refract(view, DVec3::Z, frame.water.refractive_index())?;
+    let bottom = water.as_dvec3() + refracted * (depth_m / (-refracted.z).max(1e-6));
+    let entry = bottom - frame.sun_refracted * (depth_m / frame.mu_sun_refracted);
+    Some(shadows.sun_visibility(entry.as_vec3(), Vec3::Z) as f64)
 }
 
 /// What the meshes do to the light of a pass: their shadows and, for the water, their
@@ -247,10 +280,21 @@ pub fn shade_into_with(
                             (g.albedo.x >= 0.0).then(|| Rgb(g.albedo.as_dvec3().to_array()));
                         // The shadow is looked up on the flat surface: the waves only bump
                         // the normal, the geometry stays at the water level.
+                        let sun_visibility = meshes
+                            .shadows
+                            .map_or(1.0, |s| s.sun_visibility(g.position, Vec3::Z) as f64);
                         let occlusion = water::Occlusion {
-                            sun_visibility: meshes
-                                .shadows
-                                .map_or(1.0, |s| s.sun_visibility(g.position, Vec3::Z) as f64),
+                            sun_visibility,
+                            sun_visibility_bottom: meshes.shadows.map_or(1.0, |s| {
+                                bottom_sun_visibility(
+                                    s,
+                                    lighting.first_frame(),
+                                    g.position,
+                                    view,
+                                    g.water_depth_m as f64,
+                                )
+                                .unwrap_or(sun_visibility)
+                            }),
                             reflected_mesh: meshes.reflection.and_then(|r| {
                                 r.reflected_radiance(x as u32, y as u32, g.position, view, normal)
                             }),

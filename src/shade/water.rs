@@ -119,12 +119,18 @@ pub fn water_terms_with(
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Occlusion {
     /// The share of the sun that reaches the surface point (1 lit, 0 in a mesh's shadow).
-    /// It scales every direct-sun term: the sun's reflection (mirror or glint), its single
-    /// scattering in the column and its light on the bottom. The sky's terms stay: a shadow
-    /// is lit by the sky. The visibility is the surface point's; the sun light that reaches
-    /// the column and the bottom below it entered the water a little aside (up to
-    /// z_d·tan θ₀′ for the bottom), which is not followed.
+    /// It scales the direct-sun terms at and just below the surface: the sun's reflection
+    /// (mirror or glint) and its single scattering in the column (whose sun light enters
+    /// the water between the point and `sun_visibility_bottom`'s entry point; the point's
+    /// share is taken for all of it). The sky's terms stay: a shadow is lit by the sky.
     pub sun_visibility: f64,
+    /// The share of the sun that reaches the bottom point seen through the surface point:
+    /// the surface's visibility where the refracted sun ray to that bottom point entered
+    /// the water, z_d·tan θ₀′ toward the sun from it (θ₀′ the refracted sun's zenith
+    /// angle). It scales the sun's light on the bottom, so the shadow of a structure on the
+    /// bottom is displaced from its shadow on the surface as the refracted sun puts it.
+    /// The printed model (`paper`) takes the surface's share for everything.
+    pub sun_visibility_bottom: f64,
     /// The radiance of a mesh seen along the reflected direction, which replaces the sky's
     /// radiance there (Fresnel-weighted the same way: the mesh hides the sky, it does not
     /// add to it).
@@ -135,6 +141,7 @@ impl Occlusion {
     /// Nothing in the way: the sun and the sky as they are.
     pub const NONE: Occlusion = Occlusion {
         sun_visibility: 1.0,
+        sun_visibility_bottom: 1.0,
         reflected_mesh: None,
     };
 }
@@ -283,7 +290,8 @@ fn corrected_terms(
     };
     let cos_scatter_sun = frame.sun_refracted.dot(view_up);
     // In a mesh's shadow no direct sun enters the water near the point.
-    let sun_below = frame.sun_irradiance_below.rgb() * sun_visibility;
+    let sun_below_open = frame.sun_irradiance_below.rgb();
+    let sun_below = sun_below_open * sun_visibility;
     let b = frame.water.scattering();
     let c_prime = frame.water.qss_attenuation();
     let path_to_bottom = bottom::flat_bottom_path(depth_m, mu);
@@ -292,14 +300,15 @@ fn corrected_terms(
         .as_ref()
         .filter(|d| d.depth_m == depth_m);
     let sun_at_bottom = match constant {
-        Some(d) => d.sun_at_bottom * sun_visibility,
+        Some(d) => d.sun_at_bottom * occlusion.sun_visibility_bottom,
         None => Rgb(std::array::from_fn(|c| {
-            bottom::attenuated_to_depth(
-                sun_below.0[c],
-                c_prime.0[c],
-                frame.mu_sun_refracted,
-                depth_m,
-            )
+            occlusion.sun_visibility_bottom
+                * bottom::attenuated_to_depth(
+                    sun_below_open.0[c],
+                    c_prime.0[c],
+                    frame.mu_sun_refracted,
+                    depth_m,
+                )
         })),
     };
     // The relative azimuth of the refracted sun's and the view light's propagation, for the
