@@ -91,6 +91,9 @@ pub struct SunShadows {
     /// Distance of the nearest receiver [m] and ln(far/near)/CASCADES, for the cascade index.
     near_m: f64,
     log_step: f64,
+    /// The squared distance where each range after the first starts:
+    /// (near·e^{k·step})², k = 1 … CASCADES − 1.
+    starts_sq: Vec<f64>,
     /// Per distance range; `None` where no receiver of the range can be shadowed.
     cascades: Vec<Option<Cascade>>,
 }
@@ -142,8 +145,12 @@ impl SunShadows {
             frame,
             near_m,
             log_step: (far_m / near_m).ln() / CASCADES as f64,
+            starts_sq: Vec::new(),
             cascades: Vec::new(),
         };
+        shadows.starts_sq = (1..CASCADES)
+            .map(|k| (near_m * (k as f64 * shadows.log_step).exp()).powi(2))
+            .collect();
         let mut bounds = [Bounds::EMPTY; CASCADES];
         for &(across, distance) in &shadowable {
             let k = shadows.cascade_index(distance);
@@ -173,12 +180,18 @@ impl SunShadows {
             .then_some(shadows)
     }
 
+    /// The distance range of a receiver at `distance_m` from the camera:
+    /// ⌊ln(d/near) / step⌋, found by comparing the squared distance with the ranges' squared
+    /// starts (no logarithm, no square root per lookup).
     fn cascade_index(&self, distance_m: f64) -> usize {
-        if self.log_step <= 0.0 {
-            return 0;
-        }
-        let k = ((distance_m / self.near_m).max(1.0).ln() / self.log_step).floor();
-        (k.max(0.0) as usize).min(CASCADES - 1)
+        self.cascade_index_sq(distance_m * distance_m)
+    }
+
+    fn cascade_index_sq(&self, distance_sq: f64) -> usize {
+        self.starts_sq
+            .iter()
+            .take_while(|&&s| distance_sq >= s)
+            .count()
     }
 
     /// The share of the sun that reaches the surface point `position` (render coordinates)
@@ -197,38 +210,51 @@ impl SunShadows {
         let depth = p.dot(self.frame.w);
         let cos = (-normal.as_dvec3().dot(self.frame.w)).clamp(0.0, 1.0);
         let tan = (1.0 - cos * cos).sqrt() / cos.max(0.2);
-        let first = self.cascade_index(p.length());
+        let first = self.cascade_index_sq(p.length_squared());
         for cascade in self.cascades[first..].iter().flatten() {
             let t = cascade.texel_of(across);
             if !cascade.contains(t) {
                 continue;
             }
             let bias = cascade.texel_m * (1.0 + 1.5 * tan);
-            let lit = |i: i64, j: i64| -> f64 {
-                let inside = i >= 0
-                    && j >= 0
-                    && (i as usize) < cascade.columns
-                    && (j as usize) < cascade.rows;
-                let occluder = if inside {
-                    cascade.depth[j as usize * cascade.columns + i as usize] as f64
-                } else {
-                    f64::INFINITY
-                };
-                if occluder >= depth - bias { 1.0 } else { 0.0 }
-            };
-            let mut sum = 0.0;
-            for (dx, dy) in [(-0.5, -0.5), (0.5, -0.5), (-0.5, 0.5), (0.5, 0.5)] {
-                // Texel centres sit at k + ½: the bilinear cell of a point starts at the
-                // centre below it.
-                let q = DVec2::new(t.x + dx - 0.5, t.y + dy - 0.5);
-                let (i, j) = (q.x.floor() as i64, q.y.floor() as i64);
-                let (fx, fy) = (q.x - q.x.floor(), q.y - q.y.floor());
-                sum += (1.0 - fx) * (1.0 - fy) * lit(i, j)
-                    + fx * (1.0 - fy) * lit(i + 1, j)
-                    + (1.0 - fx) * fy * lit(i, j + 1)
-                    + fx * fy * lit(i + 1, j + 1);
+            // The four bilinear cells half a texel either side share one fraction and cover
+            // the 3 × 3 texels around the one holding the point: their mean is the separable
+            // tent of weights ((1 − f)/2, 1/2, f/2) on each axis, f the point's fraction.
+            let (ci, cj) = (t.x.floor() as i64, t.y.floor() as i64);
+            let (fx, fy) = (t.x - t.x.floor(), t.y - t.y.floor());
+            let mut lit = [[false; 3]; 3];
+            let mut count = 0;
+            for (b, row) in lit.iter_mut().enumerate() {
+                let j = cj - 1 + b as i64;
+                for (a, texel_lit) in row.iter_mut().enumerate() {
+                    let i = ci - 1 + a as i64;
+                    let inside = i >= 0
+                        && j >= 0
+                        && (i as usize) < cascade.columns
+                        && (j as usize) < cascade.rows;
+                    *texel_lit = !inside
+                        || cascade.depth[j as usize * cascade.columns + i as usize] as f64
+                            >= depth - bias;
+                    count += *texel_lit as u32;
+                }
             }
-            return (sum / 4.0) as f32;
+            if count == 9 {
+                return 1.0;
+            }
+            if count == 0 {
+                return 0.0;
+            }
+            let wx = [(1.0 - fx) / 2.0, 0.5, fx / 2.0];
+            let wy = [(1.0 - fy) / 2.0, 0.5, fy / 2.0];
+            let mut sum = 0.0;
+            for b in 0..3 {
+                for a in 0..3 {
+                    if lit[b][a] {
+                        sum += wx[a] * wy[b];
+                    }
+                }
+            }
+            return sum as f32;
         }
         1.0
     }
