@@ -129,6 +129,12 @@ pub struct PreparedScene {
     pub warnings: Vec<String>,
     /// Per mesh entry of the scene: what its file contained.
     pub mesh_stats: Vec<ModelStats>,
+    /// Per mesh entry of the scene: the files its model file refers to (MTL, textures,
+    /// buffers), for the sidecar.
+    pub mesh_referenced_files: Vec<Vec<std::path::PathBuf>>,
+    /// The triangles (indices into `geometry.triangles`) of the meshes with role
+    /// "proposed": the new construction a montage draws over the photo.
+    pub proposed_triangles: Vec<std::ops::Range<u32>>,
     pub load_time: Duration,
 }
 
@@ -221,6 +227,7 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         .as_deref()
         .map(load_albedo_map)
         .transpose()?;
+    let proposed_triangles = proposed_triangle_ranges(scene, &models);
     let mut geometry = RasterScene::from_models(&models, &camera);
     if let Some(b) = &bathymetry {
         let (positions, triangles) = b.tin.water_surface_mesh(scene.water.level_m);
@@ -302,8 +309,29 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         water_level_m: scene.water.level_m,
         warnings,
         mesh_stats: models.iter().map(|m| m.stats).collect(),
+        mesh_referenced_files: models[..scene.meshes.len()]
+            .iter()
+            .map(|m| m.referenced_files.clone())
+            .collect(),
+        proposed_triangles,
         load_time: start.elapsed(),
     })
+}
+
+/// The triangle index ranges that `RasterScene::from_models` gives the scene's proposed
+/// meshes (it appends every model's triangles in order; the scene's meshes come first).
+fn proposed_triangle_ranges(scene: &Scene, models: &[Model]) -> Vec<std::ops::Range<u32>> {
+    let mut start = 0u32;
+    let mut ranges = Vec::new();
+    for (spec, model) in scene.meshes.iter().zip(models) {
+        let count: usize = model.meshes.iter().map(|m| m.triangles.len()).sum();
+        let end = start + count as u32;
+        if spec.role == crate::scene::MeshRole::Proposed && end > start {
+            ranges.push(start..end);
+        }
+        start = end;
+    }
+    ranges
 }
 
 /// The frame's lighting: RGB, or the scene's spectral bands.
@@ -413,6 +441,7 @@ fn land_terrain(tin: &Tin, level_m: f64, albedo: crate::radiometry::Rgb) -> Mode
             ..Default::default()
         },
         warnings: Vec::new(),
+        referenced_files: Vec::new(),
     }
 }
 
@@ -501,12 +530,53 @@ pub fn render(
     settings: &RenderSettings,
     progress: &(dyn Fn() + Sync),
 ) -> HdrImage {
+    use rayon::prelude::*;
     let (width, height) = (prepared.camera.width(), prepared.camera.height());
     let mut image = HdrImage::new(width, height);
+    render_passes(prepared, settings, progress, &mut |pass| {
+        image
+            .pixels
+            .par_iter_mut()
+            .zip(pass.radiance.par_iter())
+            .for_each(|(out, radiance)| {
+                for (o, v) in out.iter_mut().zip(radiance) {
+                    *o += pass.weight * v;
+                }
+            });
+    });
+    if prepared.photo_camera.is_linear() {
+        image
+    } else {
+        lens_warp::distort(&image, &prepared.camera, &prepared.photo_camera)
+    }
+}
+
+/// One finished sample pass: its G-buffer and the radiance of each of its samples, in the
+/// pixels of `prepared.camera` (the undistorted cover when the lens has distortion).
+pub struct Pass<'a> {
+    /// The sample offset inside the pixel, in [0, 1)².
+    pub offset: Vec2,
+    /// The pass's share of the pixel (1 / number of passes).
+    pub weight: f32,
+    pub gbuffer: &'a GBuffer,
+    pub radiance: &'a [[f32; 3]],
+}
+
+/// Runs one G-buffer + shade pass per sample offset and hands each to `each` (in the order
+/// of `raster::sample_offsets`), so that callers can sort samples into layers (montage,
+/// EXR channels) as well as average them.
+pub fn render_passes(
+    prepared: &PreparedScene,
+    settings: &RenderSettings,
+    progress: &(dyn Fn() + Sync),
+    each: &mut dyn FnMut(&Pass),
+) {
+    let (width, height) = (prepared.camera.width(), prepared.camera.height());
     let offsets = raster::sample_offsets(settings.samples_per_pixel);
     let weight = 1.0 / offsets.len() as f32;
     // One set of raster buffers for every pass: no allocation per pass.
     let mut target = RasterTarget::new(width, height);
+    let mut radiance = vec![[0.0f32; 3]; width as usize * height as usize];
     // With several samples per pixel, the waves are summed once per pixel, where the first
     // pass sees water, and extrapolated to the pixel's samples (`shade::wave_jets`).
     let use_jets = offsets.len() > 1 && prepared.sun_on_water() == SunOnWater::Glint;
@@ -555,6 +625,9 @@ pub fn render(
             shadows: shadows.as_ref(),
             level_render: prepared.level_render,
         });
+        // Shaded with weight 1 into a cleared buffer: 0 + 1·v is v exactly, so `render`'s
+        // sum of weight · v is bit-identical to shading with the weight directly.
+        radiance.fill([0.0; 3]);
         shade::shade_into_with(
             &target.gbuffer,
             &prepared.camera,
@@ -565,14 +638,15 @@ pub fn render(
                 shadows: shadows.as_ref(),
                 reflection: view.as_ref(),
             },
-            weight,
-            &mut image.pixels,
+            1.0,
+            &mut radiance,
         );
-    }
-    if prepared.photo_camera.is_linear() {
-        image
-    } else {
-        lens_warp::distort(&image, &prepared.camera, &prepared.photo_camera)
+        each(&Pass {
+            offset,
+            weight,
+            gbuffer: &target.gbuffer,
+            radiance: &radiance,
+        });
     }
 }
 

@@ -17,11 +17,13 @@ pub mod calibrate;
 pub mod distortion;
 pub mod orientation;
 pub mod parameters;
+mod report;
 
 use distortion::RadialK1;
 use glam::{DMat3, DVec2, DVec3, Mat3, Vec3};
 pub use orientation::YawPitchRoll;
 pub use parameters::CameraParameters;
+pub use report::CameraReport;
 
 /// Why a camera could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

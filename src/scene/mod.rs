@@ -4,7 +4,9 @@
 
 pub mod error;
 pub mod file;
+pub mod inputs;
 pub mod locate;
+pub mod photo;
 pub mod presets;
 
 use crate::camera::distortion::RadialK1;
@@ -21,6 +23,7 @@ use crate::waves::stokes::{StokesWave, StokesWaveSpec};
 pub use error::SceneError;
 use file::{Scale, SceneFile};
 use glam::{DVec2, DVec3, Vec3};
+pub use photo::{MeshRole, PhotoSpec, RegionSpec};
 pub use presets::PhaseSpec;
 use std::path::{Path, PathBuf};
 
@@ -163,6 +166,9 @@ pub struct MeshSpec {
     pub up_axis: UpAxis,
     pub placement: Placement,
     pub albedo_override: Option<Vec3>,
+    /// In a montage: new construction drawn over the photo, or the existing site (drawn
+    /// only for what it hides and reflects).
+    pub role: MeshRole,
 }
 
 /// How the bottom term finds the distance r from the surface point P to the bottom point Q
@@ -220,6 +226,8 @@ pub struct Scene {
     /// Wind waves from a standard spectrum (`[wind]`).
     pub wind: Option<WindSpec>,
     pub meshes: Vec<MeshSpec>,
+    /// The site photo of a montage (`[photo]`).
+    pub photo: Option<PhotoSpec>,
 }
 
 /// Reads and validates a scene file.
@@ -314,7 +322,7 @@ impl Validator<'_> {
             CameraSpec::Calibrated(p) => (p.width, p.height),
             CameraSpec::LookAt(_) => (1280, 720),
         };
-        let output = self.output(file.output.unwrap_or_default(), default_size)?;
+        let output = self.output(file.output.clone().unwrap_or_default(), default_size)?;
         if let CameraSpec::Calibrated(p) = &camera
             && let Err(e) = p.scaled_to(output.width, output.height)
         {
@@ -348,6 +356,11 @@ impl Validator<'_> {
             .enumerate()
             .map(|(i, m)| self.mesh(i, m))
             .collect::<Result<_, _>>()?;
+        let photo = file
+            .photo
+            .as_ref()
+            .map(|t| self.photo(t, file.output.as_ref()))
+            .transpose()?;
         Ok(Scene {
             source: self.path.to_owned(),
             output,
@@ -360,6 +373,7 @@ impl Validator<'_> {
             waves,
             wind,
             meshes,
+            photo,
         })
     }
 
@@ -1096,6 +1110,7 @@ impl Validator<'_> {
                 scale,
             },
             albedo_override,
+            role: self.mesh_role(i, t.role.as_deref())?,
         })
     }
 }

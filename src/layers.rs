@@ -1,0 +1,170 @@
+//! The render's sample passes sorted per pixel into layers: the averaged image (the same
+//! bytes `render::render` gives), the montage layers (the samples that see water and those
+//! that see proposed construction), and the G-buffer channels an EXR carries.
+
+use crate::composite::HdrImage;
+use crate::composite::montage::MontageLayers;
+use crate::output::exr::GBufferChannels;
+use crate::raster::gbuffer::{GSample, SurfaceKind};
+use crate::raster::sample_offsets;
+use crate::render::lens_warp::distort;
+use crate::render::{Pass, PreparedScene, RenderSettings, render_passes};
+use glam::Vec2;
+use rayon::prelude::*;
+
+/// Everything one render gives.
+pub struct LayeredRender {
+    pub beauty: HdrImage,
+    pub montage: MontageLayers,
+    pub channels: GBufferChannels,
+}
+
+/// One pixel's running sums.
+#[derive(Clone, Copy, Default)]
+struct Accumulator {
+    beauty: [f32; 3],
+    water: [f32; 3],
+    water_cover: f32,
+    model: [f32; 3],
+    model_cover: f32,
+}
+
+/// The index of the pass whose offset is nearest the pixel centre (the centre itself for an
+/// odd number of samples): the G-buffer channels are that pass's, since depth and normals
+/// averaged across a silhouette would describe no surface.
+pub fn channel_pass(samples_per_pixel: u32) -> usize {
+    let offsets = sample_offsets(samples_per_pixel);
+    let centre = Vec2::splat(0.5);
+    (0..offsets.len())
+        .min_by(|&a, &b| {
+            offsets[a]
+                .distance_squared(centre)
+                .total_cmp(&offsets[b].distance_squared(centre))
+        })
+        .unwrap_or(0)
+}
+
+/// Renders `prepared` once and sorts every sample into the layers.
+pub fn render_layers(
+    prepared: &PreparedScene,
+    settings: &RenderSettings,
+    progress: &(dyn Fn() + Sync),
+) -> LayeredRender {
+    // The passes' pixels: the undistorted cover's when the lens has distortion.
+    let (width, height) = (prepared.camera.width(), prepared.camera.height());
+    let n = width as usize * height as usize;
+    let mut sums = vec![Accumulator::default(); n];
+    let mut channels = GBufferChannels::new(width, height);
+    let chosen = channel_pass(settings.samples_per_pixel);
+    let proposed = &prepared.proposed_triangles;
+    let is_proposed = |g: &GSample| {
+        g.kind == SurfaceKind::Opaque && proposed.iter().any(|r| r.contains(&g.triangle))
+    };
+    let mut index = 0;
+    render_passes(prepared, settings, progress, &mut |pass: &Pass| {
+        let w = pass.weight;
+        sums.par_iter_mut()
+            .zip(pass.gbuffer.samples.par_iter())
+            .zip(pass.radiance.par_iter())
+            .for_each(|((acc, g), radiance)| {
+                // The same `+= w · v` per channel as `render::render`: identical bytes.
+                let add = |sum: &mut [f32; 3]| {
+                    for (s, v) in sum.iter_mut().zip(radiance) {
+                        *s += w * v;
+                    }
+                };
+                add(&mut acc.beauty);
+                if g.kind == SurfaceKind::Water {
+                    add(&mut acc.water);
+                    acc.water_cover += w;
+                } else if is_proposed(g) {
+                    add(&mut acc.model);
+                    acc.model_cover += w;
+                }
+            });
+        if index == chosen {
+            channels.fill_from(pass.gbuffer);
+        }
+        index += 1;
+    });
+    for (mask, acc) in channels.water_mask.iter_mut().zip(&sums) {
+        *mask = acc.water_cover;
+    }
+    let mut montage = MontageLayers::new(width, height);
+    montage.water_radiance = sums.iter().map(|a| a.water).collect();
+    montage.water_cover = sums.iter().map(|a| a.water_cover).collect();
+    montage.model_radiance = sums.iter().map(|a| a.model).collect();
+    montage.model_cover = sums.iter().map(|a| a.model_cover).collect();
+    let beauty = HdrImage {
+        width,
+        height,
+        pixels: sums.iter().map(|a| a.beauty).collect(),
+    };
+    let layers = LayeredRender {
+        beauty,
+        montage,
+        channels,
+    };
+    if prepared.photo_camera.is_linear() {
+        layers
+    } else {
+        to_photo_pixels(prepared, &layers)
+    }
+}
+
+/// The layers resampled from the undistorted cover to the photo camera's pixels: colour and
+/// coverage bilinearly in linear light (as `render` does), so that the montage's rendered
+/// share and the beauty image stay consistent; the G-buffer channels from the nearest
+/// cover pixel, since depths and normals blended across a silhouette describe no surface.
+fn to_photo_pixels(prepared: &PreparedScene, layers: &LayeredRender) -> LayeredRender {
+    let (cover, photo) = (&prepared.camera, &prepared.photo_camera);
+    let (cw, ch) = (cover.width(), cover.height());
+    let warp = |pixels: Vec<[f32; 3]>| {
+        distort(
+            &HdrImage {
+                width: cw,
+                height: ch,
+                pixels,
+            },
+            cover,
+            photo,
+        )
+        .pixels
+    };
+    let m = &layers.montage;
+    let covers = warp(
+        m.water_cover
+            .iter()
+            .zip(&m.model_cover)
+            .zip(&layers.channels.water_mask)
+            .map(|((&w, &c), &mask)| [w, c, mask])
+            .collect(),
+    );
+    let (w, h) = (photo.width(), photo.height());
+    let mut montage = MontageLayers::new(w, h);
+    montage.water_radiance = warp(m.water_radiance.clone());
+    montage.model_radiance = warp(m.model_radiance.clone());
+    montage.water_cover = covers.iter().map(|c| c[0]).collect();
+    montage.model_cover = covers.iter().map(|c| c[1]).collect();
+    let mut channels = GBufferChannels::new(w, h);
+    let shift = cover.principal_point_px() - photo.principal_point_px();
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y * w + x) as usize;
+            let centre = glam::DVec2::new(f64::from(x) + 0.5, f64::from(y) + 0.5);
+            let source = photo.undistorted_pixel(centre).unwrap_or(centre) + shift;
+            let sx = (source.x.floor().max(0.0) as u32).min(cw - 1);
+            let sy = (source.y.floor().max(0.0) as u32).min(ch - 1);
+            let j = (sy * cw + sx) as usize;
+            channels.depth_m[i] = layers.channels.depth_m[j];
+            channels.normal[i] = layers.channels.normal[j];
+            channels.water_depth_m[i] = layers.channels.water_depth_m[j];
+            channels.water_mask[i] = covers[i][2];
+        }
+    }
+    LayeredRender {
+        beauty: distort(&layers.beauty, cover, photo),
+        montage,
+        channels,
+    }
+}
