@@ -3,6 +3,7 @@
 
 pub mod bottom_hit;
 pub mod frame;
+pub mod reflection;
 pub mod spectral;
 pub mod surface;
 pub mod water;
@@ -11,8 +12,10 @@ pub mod wave_normals;
 
 use crate::camera::PinholeCamera;
 use crate::radiometry::{Radiance, Rgb};
+use crate::raster::SunShadows;
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
 pub use frame::FrameLighting;
+pub use reflection::MirrorView;
 pub use spectral::SpectralLighting;
 
 /// The share of a pixel's view that a bump-mapped facet takes, relative to the flat surface
@@ -82,6 +85,63 @@ impl Lighting {
         }
     }
 
+    /// As [`Self::water_with`], with the meshes' shadow and reflection.
+    #[inline]
+    pub fn water_occluded(
+        &self,
+        view: DVec3,
+        normal: DVec3,
+        depth_m: f64,
+        sun: water::SunReflection,
+        bottom_albedo: Option<Rgb>,
+        occlusion: water::Occlusion,
+    ) -> Radiance {
+        match self {
+            Lighting::Rgb(f) => {
+                water::water_terms_occluded(f, view, normal, depth_m, sun, bottom_albedo, occlusion)
+                    .total()
+            }
+            Lighting::Spectral(s) => {
+                s.water_occluded(view, normal, depth_m, sun, bottom_albedo, occlusion)
+            }
+        }
+    }
+
+    /// As [`Self::surface`], with `sun_visibility` of the sun reaching the point.
+    #[inline]
+    pub fn surface_lit(&self, normal: DVec3, albedo: Rgb, sun_visibility: f64) -> Radiance {
+        match self {
+            Lighting::Rgb(f) => surface::lambertian_radiance_lit(f, normal, albedo, sun_visibility),
+            Lighting::Spectral(s) => s.surface_lit(normal, albedo, sun_visibility),
+        }
+    }
+
+    /// The unit direction toward the sun, when it is above the horizon.
+    pub fn sun_direction(&self) -> Option<DVec3> {
+        let sun = match self {
+            Lighting::Rgb(f) => &f.sun,
+            Lighting::Spectral(s) => &s.first_frame().sun,
+        };
+        sun.is_above_horizon().then(|| sun.direction())
+    }
+
+    /// The frame of the water's optics and the refracted sun (every spectral band group
+    /// shares the refractive index, hence the refracted directions).
+    fn first_frame(&self) -> &FrameLighting {
+        match self {
+            Lighting::Rgb(f) => f,
+            Lighting::Spectral(s) => s.first_frame(),
+        }
+    }
+
+    /// Adds a note on a term the frame skips.
+    pub fn add_note(&mut self, note: String) {
+        match self {
+            Lighting::Rgb(f) => f.notes.push(note),
+            Lighting::Spectral(s) => s.add_note(note),
+        }
+    }
+
     #[inline]
     pub fn surface(&self, normal: DVec3, albedo: Rgb) -> Radiance {
         match self {
@@ -106,7 +166,7 @@ impl Lighting {
         }
     }
 }
-use glam::{DVec2, DVec3, Vec2};
+use glam::{DVec2, DVec3, Vec2, Vec3};
 use rayon::prelude::*;
 
 /// Adds `weight` × the radiance of every sample of `gbuffer` into `accumulator` (row-major,
@@ -123,6 +183,70 @@ pub fn shade_into(
     weight: f32,
     accumulator: &mut [[f32; 3]],
 ) {
+    shade_into_with(
+        gbuffer,
+        camera,
+        sample_offset,
+        lighting,
+        sun_on_water,
+        &MeshLight::NONE,
+        weight,
+        accumulator,
+    );
+}
+
+/// The share of the sun reaching the bottom point that the surface point `water` (render
+/// coordinates) shows along the unit view `view`, `depth_m` below it: the surface's
+/// visibility at the point where the refracted sun ray to that bottom point entered the
+/// water. The bottom point is taken on the flat surface's refracted ray, r = z_d/μ (the
+/// waves' tilt moves it by a fraction of the depth); the entry point is z_d/μ₀′ back along
+/// the refracted sun. `None` where there is no bottom to light (infinite depth, no sun in
+/// the water).
+fn bottom_sun_visibility(
+    shadows: &SunShadows,
+    frame: &FrameLighting,
+    water: Vec3,
+    view: DVec3,
+    depth_m: f64,
+) -> Option<f64> {
+    if !depth_m.is_finite() || frame.mu_sun_refracted <= 0.0 {
+        return None;
+    }
+    let refracted =
+        crate::optics::fresnel::refract(view, DVec3::Z, frame.water.refractive_index())?;
+    let bottom = water.as_dvec3() + refracted * (depth_m / (-refracted.z).max(1e-6));
+    let entry = bottom - frame.sun_refracted * (depth_m / frame.mu_sun_refracted);
+    Some(shadows.sun_visibility(entry.as_vec3(), Vec3::Z) as f64)
+}
+
+/// What the meshes do to the light of a pass: their shadows and, for the water, their
+/// mirrored view.
+#[derive(Clone, Copy, Default)]
+pub struct MeshLight<'a> {
+    pub shadows: Option<&'a SunShadows>,
+    pub reflection: Option<&'a MirrorView<'a>>,
+}
+
+impl MeshLight<'_> {
+    pub const NONE: MeshLight<'static> = MeshLight {
+        shadows: None,
+        reflection: None,
+    };
+}
+
+/// As [`shade_into`], with the meshes' shadows on every surface and their reflection in the
+/// water.
+#[allow(clippy::too_many_arguments)]
+pub fn shade_into_with(
+    gbuffer: &GBuffer,
+    camera: &PinholeCamera,
+    sample_offset: Vec2,
+    lighting: &Lighting,
+    sun_on_water: SunOnWater,
+    meshes: &MeshLight,
+    weight: f32,
+    accumulator: &mut [[f32; 3]],
+) {
     let width = gbuffer.width as usize;
     accumulator
         .par_chunks_mut(width)
@@ -133,9 +257,17 @@ pub fn shade_into(
                 let view = g.position.as_dvec3().normalize_or_zero();
                 let radiance = match g.kind {
                     SurfaceKind::Sky => None,
-                    SurfaceKind::Opaque => Some(
-                        lighting.surface(g.normal.as_dvec3(), Rgb(g.albedo.as_dvec3().to_array())),
-                    ),
+                    SurfaceKind::Opaque => {
+                        let albedo = Rgb(g.albedo.as_dvec3().to_array());
+                        Some(match meshes.shadows {
+                            None => lighting.surface(g.normal.as_dvec3(), albedo),
+                            Some(s) => lighting.surface_lit(
+                                g.normal.as_dvec3(),
+                                albedo,
+                                s.sun_visibility(g.position, g.normal) as f64,
+                            ),
+                        })
+                    }
                     SurfaceKind::Water => {
                         let sun = match sun_on_water {
                             SunOnWater::Mirror => water::SunReflection::Mirror,
@@ -146,13 +278,45 @@ pub fn shade_into(
                         let normal = g.normal.as_dvec3();
                         let bottom_albedo =
                             (g.albedo.x >= 0.0).then(|| Rgb(g.albedo.as_dvec3().to_array()));
-                        let radiance = lighting.water_with(
-                            view,
-                            normal,
-                            g.water_depth_m as f64,
-                            sun,
-                            bottom_albedo,
-                        );
+                        // The shadow is looked up on the flat surface: the waves only bump
+                        // the normal, the geometry stays at the water level.
+                        let sun_visibility = meshes
+                            .shadows
+                            .map_or(1.0, |s| s.sun_visibility(g.position, Vec3::Z) as f64);
+                        let occlusion = water::Occlusion {
+                            sun_visibility,
+                            sun_visibility_bottom: meshes.shadows.map_or(1.0, |s| {
+                                bottom_sun_visibility(
+                                    s,
+                                    lighting.first_frame(),
+                                    g.position,
+                                    view,
+                                    g.water_depth_m as f64,
+                                )
+                                .unwrap_or(sun_visibility)
+                            }),
+                            reflected_mesh: meshes.reflection.and_then(|r| {
+                                r.reflected_radiance(x as u32, y as u32, g.position, view, normal)
+                            }),
+                        };
+                        let radiance = if occlusion == water::Occlusion::NONE {
+                            lighting.water_with(
+                                view,
+                                normal,
+                                g.water_depth_m as f64,
+                                sun,
+                                bottom_albedo,
+                            )
+                        } else {
+                            lighting.water_occluded(
+                                view,
+                                normal,
+                                g.water_depth_m as f64,
+                                sun,
+                                bottom_albedo,
+                                occlusion,
+                            )
+                        };
                         Some(radiance * bumped_area_weight(normal, view) as f64)
                     }
                 };

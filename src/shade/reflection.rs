@@ -1,0 +1,138 @@
+//! The meshes seen in the water: the lookup of a water sample's reflected radiance in the
+//! mirrored view, shaded like the direct one (docs/reflections.md).
+//!
+//! The mirrored G-buffer (`raster::mirror`: the meshes above the water mirrored about its
+//! level, scan-converted by the real camera at the same sample offset) holds, at pixel p,
+//! what a flat water sample at p reflects. A wave-tilted sample reflects along another
+//! direction r. Its lookup follows r from the water point W to the distance t of the mirrored
+//! geometry and projects the point reached, W + r_m·t (r_m: r through the mirror), into the
+//! mirrored image: for flat water that point is the mirrored geometry at p itself, so the
+//! flat mirror is exact, and for waves the offset in the image grows with the distance of the
+//! reflected object, as a tilted mirror's does, instead of being a fixed multiple of the
+//! tilt (the usual screen-space offset, which is right at one distance only). t is not known
+//! before the lookup: it starts at the distance of what the flat mirror sees at p (far away
+//! when that is sky) and is refined once with the distance at the pixel found; a surface
+//! found counts only if it lies on the reflected ray (within two pixel footprints), since
+//! the image may show there a surface the ray passes by. Where the lookup leaves the image
+//! or lands on no mesh, the sample reflects the sky, as without meshes.
+
+use crate::camera::PinholeCamera;
+use crate::radiometry::{Radiance, Rgb};
+use crate::raster::SunShadows;
+use crate::raster::gbuffer::{GBuffer, GSample, SurfaceKind};
+use crate::raster::mirror::{mirror_direction, mirror_point};
+use glam::{DVec3, Vec2, Vec3};
+
+use super::Lighting;
+
+/// The distance a reflected ray is followed when the flat mirror at its pixel sees the sky
+/// [m]: far enough that the point reached projects where the direction's vanishing point is.
+const FAR_M: f64 = 1.0e5;
+
+/// How far from the reflected ray, in pixel footprints at the surface found, a hit of the
+/// lookup may lie: the lookup snaps to the nearest sample, half a pixel either way, and its
+/// one refinement of the distance leaves about as much again.
+const RAY_TOLERANCE_PX: f64 = 2.0;
+
+/// The mirrored view of one sample offset, shaded where a water sample looks it up.
+pub struct MirrorView<'a> {
+    /// The mirrored G-buffer (positions in mirrored render coordinates).
+    pub gbuffer: &'a GBuffer,
+    pub camera: &'a PinholeCamera,
+    pub sample_offset: Vec2,
+    pub lighting: &'a Lighting,
+    pub shadows: Option<&'a SunShadows>,
+    /// The water level in render coordinates.
+    pub level_render: f32,
+}
+
+impl MirrorView<'_> {
+    /// The radiance a water sample at pixel (`x`, `y`), at render position `water`, sees
+    /// along the reflection of the unit view direction `view` about the unit normal
+    /// `normal`, or `None` where it sees the sky.
+    pub fn reflected_radiance(
+        &self,
+        x: u32,
+        y: u32,
+        water: Vec3,
+        view: DVec3,
+        normal: DVec3,
+    ) -> Option<Radiance> {
+        let reflected = view - normal * (2.0 * view.dot(normal));
+        if reflected.z <= 0.0 {
+            // Toward the water: no mesh above it is seen that way.
+            return None;
+        }
+        let along = mirror_direction(reflected.as_vec3()).as_dvec3();
+        let w = water.as_dvec3();
+        let distance_to =
+            |g: &crate::raster::gbuffer::GSample| (g.position.as_dvec3() - w).length();
+        let flat = self.gbuffer.at(x, y);
+        let t0 = if flat.kind == SurfaceKind::Opaque {
+            distance_to(flat)
+        } else {
+            FAR_M
+        };
+        let first = self.nearest_sample(w + along * t0)?;
+        let hit = self.gbuffer.at(first.0, first.1);
+        if hit.kind != SurfaceKind::Opaque {
+            return None;
+        }
+        // Refined with the distance of the geometry found.
+        let refined = self.nearest_sample(w + along * distance_to(hit));
+        // The image holds one surface per pixel, not the scene: a pixel found this way can
+        // hold a surface the reflected ray does not meet (one in front of or behind it, seen
+        // past the ray's end). A hit counts only where its point lies on the ray, within
+        // `RAY_TOLERANCE_PX` pixel footprints of it; otherwise the ray is taken to leave
+        // for the sky.
+        let on_ray = |(i, j): (u32, u32)| {
+            let g = self.gbuffer.at(i, j);
+            if g.kind != SurfaceKind::Opaque {
+                return false;
+            }
+            let d = g.position.as_dvec3() - w;
+            let s = d.dot(along);
+            let footprint = g.position.as_dvec3().length() / self.camera.focal_px();
+            s > 0.0 && (d - along * s).length() <= RAY_TOLERANCE_PX * footprint
+        };
+        let found = refined
+            .filter(|&q| on_ray(q))
+            .or_else(|| Some(first).filter(|&q| on_ray(q)))?;
+        Some(self.shade(self.gbuffer.at(found.0, found.1)))
+    }
+
+    /// A mirrored opaque sample shaded like the direct view (Lambertian under the sun and the
+    /// sky, in the sun's shadow where the maps say so). The point is the mirror image of a
+    /// real one, so it is shaded at the real position with the real normal. Shading only the
+    /// samples a water sample finds, when it finds them, skips the mirrored surfaces that no
+    /// water sees (most of the mirrored terrain, behind the real one).
+    fn shade(&self, g: &GSample) -> Radiance {
+        let position = mirror_point(g.position, self.level_render);
+        let normal = mirror_direction(g.normal);
+        let albedo = Rgb(g.albedo.as_dvec3().to_array());
+        let r = match self.shadows {
+            None => self.lighting.surface(normal.as_dvec3(), albedo),
+            Some(s) => self.lighting.surface_lit(
+                normal.as_dvec3(),
+                albedo,
+                s.sun_visibility(position, normal) as f64,
+            ),
+        };
+        // The direct view keeps its radiance in f32: so does the mirrored one, so that a flat
+        // mirror reflects exactly the pole the image shows.
+        Radiance(Rgb(r.rgb().to_f32().map(f64::from)))
+    }
+
+    /// The pixel whose sample point (pixel corner + the pass's sample offset) is nearest to
+    /// where the render-space point `p` projects, or `None` outside the image or behind the
+    /// camera.
+    fn nearest_sample(&self, p: DVec3) -> Option<(u32, u32)> {
+        let (pixel, _) = self.camera.project(self.camera.position_site() + p)?;
+        let at = (pixel - self.sample_offset.as_dvec2()).round();
+        let inside = at.x >= 0.0
+            && at.y >= 0.0
+            && at.x < self.gbuffer.width as f64
+            && at.y < self.gbuffer.height as f64;
+        inside.then_some((at.x as u32, at.y as u32))
+    }
+}
