@@ -13,6 +13,10 @@
 //!   partly covers counts for about its coverage: the board's centre to a fraction of a pixel
 //!   (a board is about 12 pixels wide; its centre projects to the blob's centroid up to the
 //!   perspective foreshortening of a flat square, far below a pixel at these sizes).
+//! * A board's mirror image in calm water lies straight below it (same column, lower down)
+//!   and has its width: a blob with another blob above it, within half a board's width
+//!   across and of a width within a quarter of its own, is a reflection and is dropped, as a
+//!   person clicking the boards would ignore it.
 //! * Boards are paired with the names of `targets.csv` in the order the file gives them: left
 //!   to right in the photo, as the surveyor's sketch numbers them. A different count of boards
 //!   found and surveyed is an error, naming both.
@@ -26,10 +30,24 @@ use std::path::Path;
 const MIN_EXCESS: f32 = 0.05;
 const MIN_PIXELS: usize = 6;
 
+#[derive(Clone, Copy)]
 struct Blob {
     u: f64,
     v: f64,
     pixels: usize,
+    /// Columns spanned [px].
+    width: usize,
+}
+
+/// Whether `blob` lies straight below another of `blobs` of its width: the water's mirror
+/// image of that board.
+fn is_reflection(blob: &Blob, blobs: &[Blob]) -> bool {
+    blobs.iter().any(|other| {
+        let (wa, wb) = (other.width as f64, blob.width as f64);
+        other.v < blob.v
+            && (other.u - blob.u).abs() < 0.5 * wa.max(wb)
+            && (wa - wb).abs() <= 0.25 * wa.max(wb)
+    })
 }
 
 fn magenta_excess(rgb: [f32; 3]) -> f32 {
@@ -45,10 +63,12 @@ fn find_blobs(width: usize, height: usize, excess: &[f32]) -> Vec<Blob> {
             continue;
         }
         let (mut sum_w, mut sum_u, mut sum_v, mut pixels) = (0.0f64, 0.0f64, 0.0f64, 0usize);
+        let (mut min_x, mut max_x) = (usize::MAX, 0usize);
         let mut stack = vec![start];
         seen[start] = true;
         while let Some(i) = stack.pop() {
             let (x, y) = (i % width, i / width);
+            (min_x, max_x) = (min_x.min(x), max_x.max(x));
             let w = excess[i] as f64;
             sum_w += w;
             sum_u += w * (x as f64 + 0.5);
@@ -78,6 +98,7 @@ fn find_blobs(width: usize, height: usize, excess: &[f32]) -> Vec<Blob> {
                 u: sum_u / sum_w,
                 v: sum_v / sum_w,
                 pixels,
+                width: max_x - min_x + 1,
             });
         }
     }
@@ -92,8 +113,18 @@ fn main() -> anyhow::Result<()> {
     let picture = read_picture(Path::new(photo)).with_context(|| format!("reading {photo}"))?;
     let (width, height) = (picture.width as usize, picture.height as usize);
     let excess: Vec<f32> = picture.rgb.iter().map(|&p| magenta_excess(p)).collect();
-    let mut blobs = find_blobs(width, height, &excess);
+    let found = find_blobs(width, height, &excess);
+    let reflections = found.iter().filter(|b| is_reflection(b, &found)).count();
+    let mut blobs: Vec<Blob> = found
+        .iter()
+        .filter(|b| !is_reflection(b, &found))
+        .copied()
+        .collect();
     blobs.sort_by(|a, b| a.u.total_cmp(&b.u));
+    eprintln!(
+        "{photo}: {} boards, {reflections} reflections dropped",
+        blobs.len()
+    );
 
     let text = std::fs::read_to_string(targets).with_context(|| format!("reading {targets}"))?;
     let mut lines = text.lines().enumerate();
