@@ -41,10 +41,10 @@ impl CameraParameters {
         }
         let sx = width as f64 / self.width as f64;
         let sy = height as f64 / self.height as f64;
-        // The height the width's scale predicts, within one pixel of the rounding a resize
-        // makes.
+        // Each side as the other side's scale predicts it, within one pixel of the rounding a
+        // resize makes: either off, and the image would be stretched.
         if (self.height as f64 * sx - height as f64).abs() > 1.0
-            && (self.width as f64 * sy - width as f64).abs() > 1.0
+            || (self.width as f64 * sy - width as f64).abs() > 1.0
         {
             return Err(CameraError::AspectRatio {
                 calibrated: (self.width, self.height),

@@ -8,7 +8,7 @@ use aquatint::camera::calibrate::{
     Calibration, CalibrationOptions, ControlPoint, FocalLength, Method, calibrate,
 };
 use aquatint::load::load_control_points;
-use aquatint::load::photo::{photo_focal_px, read_photo};
+use aquatint::load::photo::{PhotoExif, photo_focal_px, read_photo};
 use aquatint::output::write_atomically;
 use clap::Args;
 use std::io::Write;
@@ -27,7 +27,8 @@ pub struct CalibrateArgs {
     /// alone is solved (4 points suffice, coplanar or not).
     #[arg(long, value_name = "F", requires = "sensor_width_mm")]
     focal_mm: Option<f64>,
-    /// The sensor's width in mm (the long side, for a landscape photo), for --focal-mm.
+    /// The sensor's width in mm (its long side), for --focal-mm. A photo the EXIF
+    /// orientation turned a quarter has its height along that side.
     #[arg(long, value_name = "W", requires = "focal_mm")]
     sensor_width_mm: Option<f64>,
     /// The 35 mm-equivalent focal length instead (defined on the diagonal, 43.27 mm): held
@@ -54,23 +55,19 @@ pub struct CalibrateArgs {
 }
 
 /// The oriented photo's size (EXIF orientation applied, so that the control points' pixels
-/// and the camera agree) and, when its EXIF gives one, a starting focal length in pixels
-/// (`--sensor-width-mm` makes the real focal length usable; else the 35 mm equivalent).
-/// The photo's warnings (a non-sRGB profile, unreadable EXIF) are printed.
-fn photo_size_and_focal(
-    path: &Path,
-    sensor_width_mm: Option<f64>,
-) -> anyhow::Result<((u32, u32), Option<f64>)> {
+/// and the camera agree) and its EXIF tags, which give the starting focal length and which
+/// side of the photo lay along the sensor's width. The photo's warnings (a non-sRGB profile,
+/// unreadable EXIF) are printed.
+fn photo_size_and_exif(path: &Path) -> anyhow::Result<((u32, u32), PhotoExif)> {
     let photo = read_photo(path)?;
     for warning in &photo.warnings {
         eprintln!("warning: {warning}");
     }
-    let focal = photo_focal_px(&photo.exif, photo.width, photo.height, sensor_width_mm);
-    Ok(((photo.width, photo.height), focal))
+    Ok(((photo.width, photo.height), photo.exif))
 }
 
 pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
-    let ((width, height), exif_focal_px) = photo_size_and_focal(&args.photo, args.sensor_width_mm)?;
+    let ((width, height), exif) = photo_size_and_exif(&args.photo)?;
     let points = load_control_points(&args.points)?;
     let positive = |name: &str, v: f64| {
         anyhow::ensure!(
@@ -79,17 +76,34 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         );
         Ok(v)
     };
+    // The lens given on the command line goes through the same conversion as EXIF's
+    // (load::photo::photo_focal_px): the real focal length over the side that lay along the
+    // sensor's width (the oriented height after a quarter turn), or the 35 mm equivalent on
+    // the diagonal.
+    let given = |focal_mm: Option<f64>, focal_35mm_mm: Option<f64>| PhotoExif {
+        focal_mm,
+        focal_35mm_mm,
+        ..exif.clone()
+    };
     let focal = if let (Some(f), Some(w)) = (args.focal_mm, args.sensor_width_mm) {
-        // f_px = f_mm · W_px / sensor width (ecosystem.md §7).
+        let (f, w) = (
+            positive("--focal-mm", f)?,
+            positive("--sensor-width-mm", w)?,
+        );
         FocalLength::Known(
-            positive("--focal-mm", f)? * width as f64 / positive("--sensor-width-mm", w)?,
+            photo_focal_px(&given(Some(f), None), width, height, Some(w)).ok_or_else(|| {
+                anyhow::anyhow!(
+                    "--focal-mm {f} with --sensor-width-mm {w}: no focal length in pixels"
+                )
+            })?,
         )
     } else if let Some(f35) = args.focal_35mm {
-        // The 35 mm equivalent is defined on the diagonal: 43.27 mm ↔ hypot(W, H) px.
+        let f35 = positive("--focal-35mm", f35)?;
         FocalLength::Known(
-            positive("--focal-35mm", f35)? * (width as f64).hypot(height as f64) / 43.27,
+            photo_focal_px(&given(None, Some(f35)), width, height, None)
+                .ok_or_else(|| anyhow::anyhow!("--focal-35mm {f35}: no focal length in pixels"))?,
         )
-    } else if let Some(f) = exif_focal_px {
+    } else if let Some(f) = photo_focal_px(&exif, width, height, None) {
         FocalLength::Guess(f)
     } else {
         FocalLength::Unknown

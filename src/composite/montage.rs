@@ -147,6 +147,15 @@ pub fn composite_montage(
             let (w, mo) = (layers.water_radiance[i], layers.model_radiance[i]);
             let p = photo.linear[i];
             let base = baseline.map(|b| (b.water_radiance[i], b.water_cover[i]));
+            // Differential water the construction leaves unchanged is the photo itself: its
+            // codes are copied rather than taken through the tone curve and back.
+            if let Some((w0, c_w0)) = base
+                && c_m == 0.0
+                && c_w == c_w0
+                && w == w0
+            {
+                return kept;
+            }
             [0, 1, 2].map(|c| {
                 // The water's mean radiance: rendered, or (differentially) the photo's light
                 // scaled by what the construction changes, both as radiance × exposure.

@@ -15,7 +15,7 @@
 //!   perspective foreshortening of a flat square, far below a pixel at these sizes).
 //! * A board's mirror image in calm water lies straight below it (same column, lower down)
 //!   and has its width: a blob with another blob above it, within half a board's width
-//!   across and of a width within a quarter of its own, is a reflection and is dropped, as a
+//!   across and of a width within a quarter of the wider one, is a reflection and is dropped, as a
 //!   person clicking the boards would ignore it.
 //! * Boards are paired with the names of `targets.csv` in the order the file gives them: left
 //!   to right in the photo, as the surveyor's sketch numbers them. A different count of boards

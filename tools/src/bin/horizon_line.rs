@@ -34,15 +34,15 @@ fn main() -> anyhow::Result<()> {
     };
     let picture = read_picture(std::path::Path::new(&args[1]))
         .with_context(|| format!("reading {}", args[1]))?;
-    let (x0, x1, y0, y1) = (
-        number(2)? as usize,
-        number(3)? as usize,
-        number(4)? as usize,
-        number(5)? as usize,
-    );
+    let pixel = |i: usize| -> anyhow::Result<usize> {
+        args[i]
+            .parse::<usize>()
+            .with_context(|| format!("argument {i}: `{}` is not a pixel index", args[i]))
+    };
+    let (x0, x1, y0, y1) = (pixel(2)?, pixel(3)?, pixel(4)?, pixel(5)?);
     let (focal_px, height_m) = (number(6)?, number(7)?);
     let (width, height) = (picture.width as usize, picture.height as usize);
-    if !(x0 < x1 && x1 <= width && y0 + 3 <= y1 && y1 <= height) {
+    if !(x0 < x1 && x1 <= width && y0 < height && y0 + 3 <= y1 && y1 <= height) {
         bail!("the window [{x0}, {x1}) × [{y0}, {y1}) must lie inside the {width}×{height} photo");
     }
     let luminance = |x: usize, y: usize| {
