@@ -217,3 +217,53 @@ fn frame_n_of_a_sequence_equals_a_single_render_at_its_time() {
     assert_eq!(frame, std::fs::read(&single).unwrap());
     assert_ne!(frame, std::fs::read(dir.join("seq-002.png")).unwrap());
 }
+
+#[test]
+fn per_pixel_jets_give_the_per_sample_normals_to_within_the_expansion() {
+    // Every water sample's normal from its pixel's jet (shade::wave_jets) against the
+    // components summed at the sample itself, over the lake's wind sea at 960 × 540 and an
+    // off-centre sample offset. The first-order expansion drops at most 7.7 % of the
+    // shortest fully resolved wave's slope (docs/waves.md §6), and the jet takes the pixel
+    // centre's footprint: the normals differ by thousandths. Measured: mean 0.0010, worst
+    // 0.0053; the bounds leave a factor of 5 and 10 for other seeds and platforms.
+    use aquatint::raster::gbuffer::SurfaceKind;
+    use aquatint::raster::{RasterTarget, sample_offsets};
+    use aquatint::render::{gbuffer_pass, wave_jets};
+    use aquatint::shade::wave_normals::bump_water_normals;
+    let scene = aquatint::scene::load_scene(Path::new("scenes/lake-wind.toml")).unwrap();
+    let settings = RenderSettings {
+        width: 960,
+        height: 540,
+        samples_per_pixel: 4,
+        time_s: 0.0,
+    };
+    let prepared = prepare(&scene, &settings).unwrap();
+    let offset = sample_offsets(4)[1];
+    let mut target = RasterTarget::new(settings.width, settings.height);
+    gbuffer_pass(&prepared, &settings, offset, &mut target, &|| {});
+    let per_sample = target.gbuffer.samples.clone();
+    let jets = wave_jets(&prepared, &settings, &target.gbuffer);
+    bump_water_normals(
+        &mut target.gbuffer,
+        &prepared.camera,
+        &prepared.explicit_bank,
+        &prepared.wind_bank,
+        prepared.wind_slope_variance,
+        settings.time_s,
+        Some(&jets),
+    );
+    let (mut sum, mut worst, mut water) = (0.0f64, 0.0f32, 0usize);
+    for (a, b) in per_sample.iter().zip(&target.gbuffer.samples) {
+        if a.kind != SurfaceKind::Water {
+            continue;
+        }
+        let d = (a.normal - b.normal).length();
+        sum += d as f64;
+        worst = worst.max(d);
+        water += 1;
+    }
+    let mean = sum / water as f64;
+    eprintln!("jets against per-sample normals: mean {mean:.4}, worst {worst:.4}");
+    assert!(water > 100_000 && mean > 0.0, "{water} water samples");
+    assert!(mean < 0.005 && worst < 0.05, "mean {mean}, worst {worst}");
+}

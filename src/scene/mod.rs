@@ -438,20 +438,14 @@ impl Validator<'_> {
             return self.camera(t, water_level_m);
         };
         let at = ("camera", None, "file");
-        let given = [
+        let look_at = [
             ("position_m", t.position_m.is_some()),
             ("look_at_m", t.look_at_m.is_some()),
             ("up", t.up.is_some()),
             ("fov_y_deg", t.fov_y_deg.is_some()),
-            ("yaw_deg", t.yaw_deg.is_some()),
-            ("pitch_deg", t.pitch_deg.is_some()),
-            ("roll_deg", t.roll_deg.is_some()),
-            ("focal_px", t.focal_px.is_some()),
-            ("principal_point_px", t.principal_point_px.is_some()),
-            ("k1", t.k1.is_some()),
-            ("image_size_px", t.image_size_px.is_some()),
         ];
-        if let Some((key, _)) = given.iter().find(|(_, g)| *g) {
+        let given = look_at.into_iter().chain(calibrated_fields_given(t));
+        if let Some((key, _)) = given.into_iter().find(|(_, g)| *g) {
             return Err(self.error(
                 ("camera", None, key),
                 "the camera comes from `file`; give the other camera fields there, not here",
@@ -501,15 +495,7 @@ impl Validator<'_> {
                 ),
             ));
         }
-        let calibrated_keys = [
-            ("yaw_deg", t.yaw_deg.is_some()),
-            ("pitch_deg", t.pitch_deg.is_some()),
-            ("roll_deg", t.roll_deg.is_some()),
-            ("focal_px", t.focal_px.is_some()),
-            ("principal_point_px", t.principal_point_px.is_some()),
-            ("k1", t.k1.is_some()),
-            ("image_size_px", t.image_size_px.is_some()),
-        ];
+        let calibrated_keys = calibrated_fields_given(t);
         let calibrated = calibrated_keys.iter().find(|(_, g)| *g);
         if let Some((key, _)) = calibrated {
             for (other, given) in [
@@ -1113,4 +1099,17 @@ impl Validator<'_> {
             role: self.mesh_role(i, t.role.as_deref())?,
         })
     }
+}
+
+/// The calibrated camera form's own fields (beyond `position_m`), and whether each is given.
+fn calibrated_fields_given(t: &file::CameraTable) -> [(&'static str, bool); 7] {
+    [
+        ("yaw_deg", t.yaw_deg.is_some()),
+        ("pitch_deg", t.pitch_deg.is_some()),
+        ("roll_deg", t.roll_deg.is_some()),
+        ("focal_px", t.focal_px.is_some()),
+        ("principal_point_px", t.principal_point_px.is_some()),
+        ("k1", t.k1.is_some()),
+        ("image_size_px", t.image_size_px.is_some()),
+    ]
 }
