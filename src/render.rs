@@ -17,6 +17,8 @@ use crate::shade::wave_jets::PixelWaveJets;
 use crate::shade::{self, FrameLighting, Lighting, SpectralLighting, SunOnWater};
 use crate::sky::glint::cox_munk_slope_variance;
 use crate::waves::filter_bank::FilterBank;
+use crate::waves::frame_waves::FrameWaves;
+use crate::waves::near_field::{COST_MODEL, FootprintCensus, NearFieldGrid, NearFieldPlan};
 use crate::waves::spectrum::{WindError, wind_speed_at_height, wind_waves};
 use crate::waves::stokes::{StokesWave, WaveError};
 use glam::{DVec3, Vec2, Vec3};
@@ -102,8 +104,18 @@ pub struct PreparedScene {
     /// TIN's water faces, inside `geometry`).
     pub water: Option<WaterPlane>,
     pub bathymetry: Option<PreparedBathymetry>,
-    /// Wave components, explicit and from the wind, built for the scene's depth.
+    /// Wave components, explicit and from the wind, built for the scene's depth: the
+    /// first `explicit_wave_count` are the scene's `[[waves]]`.
     pub waves: Vec<StokesWave>,
+    pub explicit_wave_count: usize,
+    /// Whether a frame may bake its near field's long waves into a height grid
+    /// (`waves::near_field`; true unless `render --wave-grid off`).
+    pub near_field_grid: bool,
+    /// The water pixels by footprint that every frame plans its grid from; None: each
+    /// frame's first pass. A differential montage sets the site's census (`water_census`
+    /// of the scene without the proposed meshes) on both of its renders, so that both bake
+    /// the same grid and the water the construction leaves alone renders the same.
+    pub wave_census: Option<FootprintCensus>,
     /// The explicit `[[waves]]` and the wind's components, laid out for the per-sample
     /// filtered slope (apart, since only the wind's are part of its Cox–Munk roughness).
     pub explicit_bank: FilterBank,
@@ -302,6 +314,9 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         explicit_bank: FilterBank::new(&waves[..scene.waves.len()]),
         wind_bank: FilterBank::new(&waves[scene.waves.len()..]),
         bottom_albedo_map,
+        explicit_wave_count: scene.waves.len(),
+        near_field_grid: true,
+        wave_census: None,
         waves,
         wave_depth_m,
         wind_slope_variance,
@@ -460,7 +475,8 @@ pub fn gbuffer_pass(
     progress: &(dyn Fn() + Sync),
 ) {
     scan_convert(prepared, offset, target, progress);
-    resolve_water(prepared, settings, None, target);
+    let waves = frame_waves(prepared, settings, &target.gbuffer);
+    resolve_water(prepared, &waves, None, target);
 }
 
 /// Scan conversion of the geometry and the water for one sample offset.
@@ -484,17 +500,15 @@ fn scan_convert(
 /// else summed per sample) and their bottom points along the refracted rays.
 fn resolve_water(
     prepared: &PreparedScene,
-    settings: &RenderSettings,
+    waves: &FrameWaves,
     wave_jets: Option<&PixelWaveJets>,
     target: &mut RasterTarget,
 ) {
     shade::wave_normals::bump_water_normals(
         &mut target.gbuffer,
         &prepared.camera,
-        &prepared.explicit_bank,
-        &prepared.wind_bank,
+        waves,
         prepared.wind_slope_variance,
-        settings.time_s,
         wave_jets,
     );
     let bottom = prepared.bathymetry.as_ref().and_then(|b| b.bottom.as_ref());
@@ -581,6 +595,8 @@ pub fn render_passes(
     // pass sees water, and extrapolated to the pixel's samples (`shade::wave_jets`).
     let use_jets = offsets.len() > 1 && prepared.sun_on_water() == SunOnWater::Glint;
     let mut wave_jets = None;
+    // The frame's waves (and its near-field grid) are set up from the first pass.
+    let mut waves = None;
     let mut mirror = prepared
         .mirrored
         .as_ref()
@@ -588,10 +604,11 @@ pub fn render_passes(
     let mut shadows: Option<SunShadows> = None;
     for (pass, offset) in offsets.into_iter().enumerate() {
         scan_convert(prepared, offset, &mut target, progress);
+        let waves = waves.get_or_insert_with(|| frame_waves(prepared, settings, &target.gbuffer));
         if use_jets && wave_jets.is_none() {
-            wave_jets = Some(self::wave_jets(prepared, settings, &target.gbuffer));
+            wave_jets = Some(self::wave_jets(prepared, waves, &target.gbuffer));
         }
-        resolve_water(prepared, settings, wave_jets.as_ref(), &mut target);
+        resolve_water(prepared, waves, wave_jets.as_ref(), &mut target);
         // The mirrored view, only where the pass sees water.
         let reflecting = match (&prepared.mirrored, &mut mirror) {
             (Some(geometry), Some(m)) if sees_water(&target.gbuffer) => {
@@ -650,20 +667,57 @@ pub fn render_passes(
     }
 }
 
-/// The frame's per-pixel wave jets, for the pixels whose sample in `gbuffer` is water.
-pub fn wave_jets(
-    prepared: &PreparedScene,
+/// The frame's waves at the settings' time, with the near field's long waves baked into a
+/// grid when that saves work over the water of `gbuffer` (the frame's first pass).
+pub fn frame_waves<'a>(
+    prepared: &'a PreparedScene,
     settings: &RenderSettings,
     gbuffer: &GBuffer,
-) -> PixelWaveJets {
+) -> FrameWaves<'a> {
+    let near_field = (prepared.near_field_grid && !prepared.waves.is_empty())
+        .then(|| match &prepared.wave_census {
+            Some(census) => NearFieldPlan::choose(&prepared.waves, census, &COST_MODEL),
+            None => {
+                let census = shade::wave_normals::footprint_census(gbuffer, &prepared.camera);
+                NearFieldPlan::choose(&prepared.waves, &census, &COST_MODEL)
+            }
+        })
+        .flatten()
+        .and_then(|plan| {
+            // Only a grid under 4 × 4 points is refused, and a plan has at least 33 × 33.
+            NearFieldGrid::bake(
+                plan,
+                &prepared.waves,
+                prepared.explicit_wave_count,
+                settings.time_s,
+            )
+            .ok()
+        });
+    FrameWaves {
+        explicit: &prepared.explicit_bank,
+        wind: &prepared.wind_bank,
+        near_field,
+        time_s: settings.time_s,
+    }
+}
+
+/// The census of the water pixels of the first sample pass, by footprint: what a frame plans
+/// its near-field grid from (one scan conversion).
+pub fn water_census(prepared: &PreparedScene, settings: &RenderSettings) -> FootprintCensus {
+    let mut target = RasterTarget::new(prepared.camera.width(), prepared.camera.height());
+    let offset = raster::sample_offsets(settings.samples_per_pixel)[0];
+    scan_convert(prepared, offset, &mut target, &|| {});
+    shade::wave_normals::footprint_census(&target.gbuffer, &prepared.camera)
+}
+
+/// The frame's per-pixel wave jets, for the pixels whose sample in `gbuffer` is water.
+pub fn wave_jets(prepared: &PreparedScene, waves: &FrameWaves, gbuffer: &GBuffer) -> PixelWaveJets {
     PixelWaveJets::compute(
         gbuffer,
         &prepared.camera,
         prepared.water_level_m,
-        &prepared.explicit_bank,
-        &prepared.wind_bank,
+        waves,
         prepared.wind_slope_variance,
-        settings.time_s,
     )
 }
 

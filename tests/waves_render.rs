@@ -228,7 +228,7 @@ fn per_pixel_jets_give_the_per_sample_normals_to_within_the_expansion() {
     // 0.0053; the bounds leave a factor of 5 and 10 for other seeds and platforms.
     use aquatint::raster::gbuffer::SurfaceKind;
     use aquatint::raster::{RasterTarget, sample_offsets};
-    use aquatint::render::{gbuffer_pass, wave_jets};
+    use aquatint::render::{frame_waves, gbuffer_pass, wave_jets};
     use aquatint::shade::wave_normals::bump_water_normals;
     let scene = aquatint::scene::load_scene(Path::new("scenes/lake-wind.toml")).unwrap();
     let settings = RenderSettings {
@@ -237,19 +237,21 @@ fn per_pixel_jets_give_the_per_sample_normals_to_within_the_expansion() {
         samples_per_pixel: 4,
         time_s: 0.0,
     };
-    let prepared = prepare(&scene, &settings).unwrap();
+    // The direct sums alone (no near-field grid), so that only the expansion differs.
+    let mut prepared = prepare(&scene, &settings).unwrap();
+    prepared.near_field_grid = false;
     let offset = sample_offsets(4)[1];
     let mut target = RasterTarget::new(settings.width, settings.height);
     gbuffer_pass(&prepared, &settings, offset, &mut target, &|| {});
     let per_sample = target.gbuffer.samples.clone();
-    let jets = wave_jets(&prepared, &settings, &target.gbuffer);
+    let waves = frame_waves(&prepared, &settings, &target.gbuffer);
+    assert!(waves.near_field.is_none());
+    let jets = wave_jets(&prepared, &waves, &target.gbuffer);
     bump_water_normals(
         &mut target.gbuffer,
         &prepared.camera,
-        &prepared.explicit_bank,
-        &prepared.wind_bank,
+        &waves,
         prepared.wind_slope_variance,
-        settings.time_s,
         Some(&jets),
     );
     let (mut sum, mut worst, mut water) = (0.0f64, 0.0f32, 0usize);
@@ -266,4 +268,97 @@ fn per_pixel_jets_give_the_per_sample_normals_to_within_the_expansion() {
     eprintln!("jets against per-sample normals: mean {mean:.4}, worst {worst:.4}");
     assert!(water > 100_000 && mean > 0.0, "{water} water samples");
     assert!(mean < 0.005 && worst < 0.05, "mean {mean}, worst {worst}");
+}
+
+#[test]
+fn the_near_field_grid_gives_the_direct_sums_normals() {
+    // The lake's wind sea with and without the near field's grid (waves::near_field), sample
+    // by sample at 1 spp and as whole 4-spp frames. Where the grid is read, the normals may
+    // differ by the cubic spline's interpolation error of the baked components' slopes,
+    // bounded by Hall & Meyer (1976) at Σ 2 a κ (κh)³/24 over their harmonics (the map from
+    // slope to unit normal does not lengthen differences), and elsewhere not at all.
+    use aquatint::raster::gbuffer::SurfaceKind;
+    use aquatint::raster::{RasterTarget, sample_offsets};
+    use aquatint::render::{frame_waves, gbuffer_pass};
+    use aquatint::waves::near_field::{SAMPLES_PER_WAVELENGTH, shortest_wavelength_m};
+    let scene = aquatint::scene::load_scene(Path::new("scenes/lake-wind.toml")).unwrap();
+    let settings = RenderSettings {
+        width: 960,
+        height: 540,
+        samples_per_pixel: 1,
+        time_s: 3.0,
+    };
+    let mut prepared = prepare(&scene, &settings).unwrap();
+    let offset = sample_offsets(1)[0];
+    let mut target = RasterTarget::new(settings.width, settings.height);
+    gbuffer_pass(&prepared, &settings, offset, &mut target, &|| {});
+    let with_grid = target.gbuffer.samples.clone();
+    let plan = frame_waves(&prepared, &settings, &target.gbuffer)
+        .near_field
+        .expect("the lake's near field is baked")
+        .plan()
+        .clone();
+    let mut bound = 1e-6; // the fast sin/cos and f32 normals
+    for wave in &prepared.waves {
+        if shortest_wavelength_m(wave) >= SAMPLES_PER_WAVELENGTH * plan.spacing_m * (1.0 - 1e-12) {
+            for (n, a) in wave.harmonics().iter().enumerate() {
+                let kappa = (n + 1) as f64 * wave.wave_number();
+                bound += 2.0 * a * kappa * (kappa * plan.spacing_m).powi(3) / 24.0;
+            }
+        }
+    }
+    prepared.near_field_grid = false;
+    gbuffer_pass(&prepared, &settings, offset, &mut target, &|| {});
+    let (mut sum, mut worst, mut water, mut differ) = (0.0f64, 0.0f32, 0usize, 0usize);
+    for (a, b) in with_grid.iter().zip(&target.gbuffer.samples) {
+        assert_eq!(a.kind, b.kind);
+        if a.kind != SurfaceKind::Water {
+            continue;
+        }
+        let d = (a.normal - b.normal).length();
+        sum += d as f64;
+        worst = worst.max(d);
+        water += 1;
+        differ += (d > 0.0) as usize;
+    }
+    eprintln!("{plan:?}");
+    eprintln!(
+        "grid against direct: {differ} of {water} water samples differ, mean {:.2e}, worst \
+         {worst:.2e}, bound {bound:.2e}",
+        sum / water as f64
+    );
+    assert!(plan.baked_components >= 4, "{plan:?}");
+    assert!(
+        differ as u64 <= plan.pixels && differ * 10 > water,
+        "{differ} of {water}"
+    );
+    assert!((worst as f64) <= bound, "worst {worst} > bound {bound}");
+
+    // Whole frames at 4 spp, where the grid also gives the pixels' jets their Hessian. The
+    // frames agree to a few millionths in the mean. A few samples differ wholly: those whose
+    // reflected ray meets the edge of the mirrored shore, where a normal change of 3·10⁻⁶
+    // turns the lookup from the shore to the sky (measured: 126 of 1.5 M channel values
+    // more than 1 % apart, relative L1 difference 3.5·10⁻⁶).
+    let settings = RenderSettings {
+        samples_per_pixel: 4,
+        ..settings
+    };
+    let direct = render(&prepared, &settings, &|| {});
+    prepared.near_field_grid = true;
+    let gridded = render(&prepared, &settings, &|| {});
+    let (mut apart, mut difference, mut total, mut values) = (0usize, 0.0f64, 0.0f64, 0usize);
+    for (a, b) in direct.pixels.iter().zip(&gridded.pixels) {
+        for (x, y) in a.iter().zip(b) {
+            apart += ((x - y).abs() > 0.01 * x.abs().max(1e-3)) as usize;
+            difference += (x - y).abs() as f64;
+            total += x.abs() as f64;
+            values += 1;
+        }
+    }
+    let relative = difference / total;
+    eprintln!(
+        "4-spp frames: {apart} of {values} values over 1 % apart, relative L1 {relative:.2e}"
+    );
+    assert!(relative < 1e-4, "relative L1 difference {relative}");
+    assert!(apart * 1000 < values, "{apart} of {values}");
 }

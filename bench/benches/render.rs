@@ -130,7 +130,8 @@ fn bathymetry(c: &mut Criterion) {
 }
 
 /// The default scene with and without 16 wind-wave components, 1080p at 4 samples: the
-/// waves issue's +30 % budget.
+/// waves issue's +30 % budget; and the near field's height grid against the direct sums, on
+/// the lake and on the bay.
 fn waves(c: &mut Criterion) {
     let settings = RenderSettings {
         width: 1920,
@@ -142,15 +143,72 @@ fn waves(c: &mut Criterion) {
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(30));
-    for (label, name) in [
-        ("still water", "lake.toml"),
-        ("16 wind components", "lake-wind.toml"),
+    for (label, name, grid) in [
+        ("still water", "lake.toml", true),
+        ("16 wind components", "lake-wind.toml", true),
+        (
+            "16 wind components, no near-field grid",
+            "lake-wind.toml",
+            false,
+        ),
+        (
+            "bay, 2 swells and 16 wind components",
+            "bay-waves.toml",
+            true,
+        ),
+        (
+            "bay, 2 swells and 16 wind components, no near-field grid",
+            "bay-waves.toml",
+            false,
+        ),
     ] {
-        let prepared = prepare(&scene_named(name), &settings).unwrap();
+        let mut prepared = prepare(&scene_named(name), &settings).unwrap();
+        prepared.near_field_grid = grid;
         group.bench_function(format!("frame, 4 samples per pixel, {label}"), |b| {
             b.iter(|| render(&prepared, &settings, &|| {}))
         });
     }
+    group.finish();
+}
+
+/// The waves' own stage of a 1080p `lake-wind` frame: planning and baking the near field's
+/// grid, then the per-pixel jets over the first pass's water; against the jets summed
+/// directly. This isolates what the grid changes from the rest of the frame.
+fn wave_stage(c: &mut Criterion) {
+    let settings = RenderSettings {
+        width: 1920,
+        height: 1080,
+        samples_per_pixel: 4,
+        time_s: 0.0,
+    };
+    let mut group = c.benchmark_group("wave stage 1920x1080");
+    group.sample_size(20);
+    let mut prepared = prepare(&scene_named("lake-wind.toml"), &settings).unwrap();
+    let mut target = aquatint::raster::RasterTarget::new(settings.width, settings.height);
+    let offset = aquatint::raster::sample_offsets(settings.samples_per_pixel)[0];
+    aquatint::render::gbuffer_pass(&prepared, &settings, offset, &mut target, &|| {});
+    for grid in [true, false] {
+        prepared.near_field_grid = grid;
+        let label = if grid {
+            "near-field grid"
+        } else {
+            "direct sums"
+        };
+        group.bench_function(
+            format!("lake-wind: plan, bake and per-pixel jets, {label}"),
+            |b| {
+                b.iter(|| {
+                    let waves =
+                        aquatint::render::frame_waves(&prepared, &settings, &target.gbuffer);
+                    aquatint::render::wave_jets(&prepared, &waves, &target.gbuffer)
+                })
+            },
+        );
+    }
+    prepared.near_field_grid = true;
+    group.bench_function("lake-wind: plan and bake the grid alone", |b| {
+        b.iter(|| aquatint::render::frame_waves(&prepared, &settings, &target.gbuffer))
+    });
     group.finish();
 }
 
@@ -188,5 +246,13 @@ fn reflections(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, frame, setup, bathymetry, waves, reflections);
+criterion_group!(
+    benches,
+    frame,
+    setup,
+    bathymetry,
+    waves,
+    wave_stage,
+    reflections
+);
 criterion_main!(benches);

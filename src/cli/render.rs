@@ -6,8 +6,9 @@ use super::render_outputs::{
 use aquatint::montage::without_proposed;
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
-use aquatint::render::{RenderSettings, prepare};
+use aquatint::render::{PreparedScene, RenderSettings, prepare, water_census};
 use aquatint::scene::{WaterMode, load_scene};
+use aquatint::waves::near_field::{COST_MODEL, NearFieldPlan};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -67,6 +68,16 @@ pub struct RenderArgs {
     /// Frames per second of a sequence.
     #[arg(long, value_name = "F", default_value_t = 25.0)]
     fps: f64,
+    /// Whether the near field's long waves may be baked into a β2-spline height grid per
+    /// frame (auto: where that saves work; docs/waves.md §7), or always summed (off).
+    #[arg(long, value_enum, value_name = "MODE", default_value = "auto")]
+    wave_grid: WaveGrid,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum WaveGrid {
+    Auto,
+    Off,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -162,14 +173,24 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     }
     let pool = pool.build()?;
 
-    let prepared = pool.install(|| prepare(&scene, &settings))?;
+    let mut prepared = pool.install(|| prepare(&scene, &settings))?;
+    prepared.near_field_grid = args.wave_grid == WaveGrid::Auto;
     // Differential water needs the site as it is: the same scene without the proposed meshes.
-    let baseline = match scene.photo.as_ref().map(|p| p.water_mode) {
+    let mut baseline = match scene.photo.as_ref().map(|p| p.water_mode) {
         Some(WaterMode::Differential) => {
             Some(pool.install(|| prepare(&without_proposed(&scene), &settings))?)
         }
         _ => None,
     };
+    // Both renders of differential water bake the same near-field grid: the site's.
+    if let Some(site) = &mut baseline {
+        site.near_field_grid = prepared.near_field_grid;
+        if site.near_field_grid {
+            let census = pool.install(|| water_census(site, &settings));
+            site.wave_census = Some(census.clone());
+            prepared.wave_census = Some(census);
+        }
+    }
     if !args.quiet {
         for warning in photo.iter().flat_map(|p| &p.warnings) {
             eprintln!("warning: {warning}");
@@ -187,6 +208,12 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         }
         if prepared.lighting.notes().is_empty() {
             eprintln!("note: every term of the model is evaluated for this scene");
+        }
+        if !prepared.waves.is_empty() {
+            eprintln!(
+                "note: {}",
+                pool.install(|| near_field_note(&prepared, &settings))
+            );
         }
     }
 
@@ -283,6 +310,34 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// What the frames do with the near field's long waves (`waves::near_field`).
+fn near_field_note(prepared: &PreparedScene, settings: &RenderSettings) -> String {
+    if !prepared.near_field_grid {
+        return "near-field wave grid off (--wave-grid off): every wave summed per pixel".into();
+    }
+    let census = match &prepared.wave_census {
+        Some(census) => census.clone(),
+        None => water_census(prepared, settings),
+    };
+    match NearFieldPlan::choose(&prepared.waves, &census, &COST_MODEL) {
+        None => "near-field wave grid: none, it would save nothing here; every wave summed \
+                 per pixel"
+            .into(),
+        Some(plan) => format!(
+            "near-field wave grid: the {} longest of {} wave components baked on {} × {} \
+             points {:.3} m apart, read by {} pixels (footprint ≤ {:.3} m); the rest summed \
+             per pixel",
+            plan.baked_components,
+            prepared.waves.len(),
+            plan.nx,
+            plan.ny,
+            plan.spacing_m,
+            plan.pixels,
+            plan.max_footprint_m
+        ),
+    }
 }
 
 /// `START..END` with both ends included.

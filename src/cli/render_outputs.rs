@@ -144,6 +144,7 @@ pub fn render_and_write_frame(
         "spectral_bands": scene.output.spectral_bands,
         "water_model": format!("{:?}", scene.water.model),
         "sky_light": format!("{:?}", scene.water.sky_light),
+        "wave_grid": if prepared.near_field_grid { "auto" } else { "off" },
         "format": if format.exr { "exr".to_owned() } else { format!("png{png_bits}") },
     });
     let mut inputs = Vec::new();

@@ -19,7 +19,7 @@
 use super::wave_normals::{footprint_m, unresolved_slope_variance};
 use crate::camera::PinholeCamera;
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
-use crate::waves::filter_bank::FilterBank;
+use crate::waves::frame_waves::FrameWaves;
 use glam::{DVec2, Vec2};
 use rayon::prelude::*;
 
@@ -53,17 +53,15 @@ pub struct PixelWaveJets {
 }
 
 impl PixelWaveJets {
-    /// The jets at `time_s` of the pixels whose sample in `gbuffer` is water, for the water
+    /// The jets of `waves` for the pixels whose sample in `gbuffer` is water, for the water
     /// plane z = `water_level_m` (the flat plane, or the TIN's water faces, which lie in it).
     /// Other pixels get none: their samples that see water sum the components themselves.
     pub fn compute(
         gbuffer: &GBuffer,
         camera: &PinholeCamera,
         water_level_m: f64,
-        explicit: &FilterBank,
-        wind: &FilterBank,
+        waves: &FrameWaves,
         wind_slope_variance: Option<f64>,
-        time_s: f64,
     ) -> PixelWaveJets {
         let width = camera.width() as usize;
         let camera_site = camera.position_site();
@@ -86,21 +84,16 @@ impl PixelWaveJets {
                     let centre = direction * (level_render / direction.z);
                     let footprint = footprint_m(centre, focal_px);
                     let plan = DVec2::new(camera_site.x + centre.x, camera_site.y + centre.y);
-                    let swell = explicit.filtered_jet(footprint, plan, time_s);
-                    let sea = wind.filtered_jet(footprint, plan, time_s);
-                    let slope = swell.slope.gradient + sea.slope.gradient;
-                    let hessian = [
-                        swell.hessian.xx + sea.hessian.xx,
-                        swell.hessian.xy + sea.hessian.xy,
-                        swell.hessian.yy + sea.hessian.yy,
-                    ];
+                    let slopes = waves.filtered_jet(footprint, plan);
+                    let slope = slopes.swell.gradient + slopes.sea.gradient;
+                    let hessian = [slopes.hessian.xx, slopes.hessian.xy, slopes.hessian.yy];
                     *jet = WaveJet {
                         centre: Vec2::new(centre.x as f32, centre.y as f32),
                         slope: slope.as_vec2(),
                         hessian: hessian.map(|h| h as f32),
                         slope_variance: unresolved_slope_variance(
-                            &swell.slope,
-                            &sea.slope,
+                            &slopes.swell,
+                            &slopes.sea,
                             wind_slope_variance,
                         ) as f32,
                         valid: true,

@@ -14,8 +14,9 @@
 use super::wave_jets::{PixelWaveJets, SampleSlope};
 use crate::camera::PinholeCamera;
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
-use crate::waves::filter_bank::FilterBank;
 use crate::waves::footprint::FilteredSlope;
+use crate::waves::frame_waves::FrameWaves;
+use crate::waves::near_field::FootprintCensus;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
@@ -31,12 +32,12 @@ pub fn footprint_m(position: DVec3, focal_px: f64) -> f64 {
     distance / (focal_px * mu)
 }
 
-/// Tilts every water sample's normal by the resolved waves at `time_s` and stores the
+/// Tilts every water sample's normal by the resolved waves of the frame and stores the
 /// unresolved slope variance for the glint lobe.
 ///
-/// `explicit` are the scene's `[[waves]]`, `wind` the components drawn from the wind's
-/// spectrum, and `wind_slope_variance` the whole wind sea's mean-square slope by Cox–Munk's
-/// fit. The wind's components are only its long-wave part: the lobe gets what the pixel does
+/// `waves` has the scene's `[[waves]]` and the components drawn from the wind's spectrum
+/// (and the near field's grid of the long ones, `waves::near_field`); `wind_slope_variance`
+/// is the whole wind sea's mean-square slope by Cox–Munk's fit. The wind's components are only its long-wave part: the lobe gets what the pixel does
 /// not resolve of the whole, σ²_CM − σ²_resolved(wind) (physics.md §6.2), but never less than
 /// the wind components' own unresolved part (at light wind they alone can exceed Cox–Munk's
 /// total, docs/waves.md). The explicit waves (a swell) are not part of Cox–Munk's fit: their
@@ -47,13 +48,11 @@ pub fn footprint_m(position: DVec3, focal_px: f64) -> f64 {
 pub fn bump_water_normals(
     gbuffer: &mut GBuffer,
     camera: &PinholeCamera,
-    explicit: &FilterBank,
-    wind: &FilterBank,
+    waves: &FrameWaves,
     wind_slope_variance: Option<f64>,
-    time_s: f64,
     jets: Option<&PixelWaveJets>,
 ) {
-    if explicit.is_empty() && wind.is_empty() && wind_slope_variance.is_none() {
+    if waves.is_flat() && wind_slope_variance.is_none() {
         return;
     }
     let camera_site = camera.position_site();
@@ -72,11 +71,14 @@ pub fn bump_water_normals(
                 let footprint = footprint_m(position, focal_px);
                 let site = camera_site + position;
                 let plan = DVec2::new(site.x, site.y);
-                let swell = explicit.filtered_slope(footprint, plan, time_s);
-                let sea = wind.filtered_slope(footprint, plan, time_s);
+                let slopes = waves.filtered_slopes(footprint, plan);
                 SampleSlope {
-                    gradient: swell.gradient + sea.gradient,
-                    slope_variance: unresolved_slope_variance(&swell, &sea, wind_slope_variance),
+                    gradient: slopes.swell.gradient + slopes.sea.gradient,
+                    slope_variance: unresolved_slope_variance(
+                        &slopes.swell,
+                        &slopes.sea,
+                        wind_slope_variance,
+                    ),
                 }
             });
             g.normal = bumped_normal(slope.gradient, position).as_vec3();
@@ -113,4 +115,22 @@ fn bumped_normal(slope: DVec2, position: DVec3) -> DVec3 {
     let vertical_facing = to_camera.z.max(1e-6);
     let t = ((1e-3 - facing) / (vertical_facing - facing)).clamp(0.0, 1.0);
     normal.lerp(DVec3::Z, t).normalize()
+}
+
+/// The census of a pass's water samples by footprint, in site plan coordinates: what the
+/// near field's grid is planned from (`waves::near_field`).
+pub fn footprint_census(gbuffer: &GBuffer, camera: &PinholeCamera) -> FootprintCensus {
+    let camera_site = camera.position_site();
+    let focal_px = camera.focal_px();
+    gbuffer
+        .samples
+        .par_iter()
+        .filter(|g| g.kind == SurfaceKind::Water)
+        .fold(FootprintCensus::default, |mut census, g| {
+            let position = g.position.as_dvec3();
+            let site = camera_site + position;
+            census.add(DVec2::new(site.x, site.y), footprint_m(position, focal_px));
+            census
+        })
+        .reduce(FootprintCensus::default, |a, b| a.merge(&b))
 }

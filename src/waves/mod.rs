@@ -1,18 +1,16 @@
 //! The water surface's height and slope as functions of (x, y, t): Stokes wave components
-//! (paper eqs. 16–17, corrected), the dispersion relation, and periodic β2-spline height
-//! grids for large waves (physics.md §7). Pure functions of position and time; nothing here
-//! knows about light.
-//!
-//! Built so far: the wave field and its tests (hard cases #30–32); wind seas from the
-//! Pierson–Moskowitz and JONSWAP spectra with directional spreading (`spectrum`); and the
-//! per-pixel split of the components into the resolved normal and the slope variance left
-//! for the glint BRDF (`footprint`, for `sky::glint`). docs/waves.md has the equations and
-//! conventions. Next steps: reading `[[waves]]` and `[wind]` from the scene, computing each
-//! pixel's footprint from the G-buffer, and shading with the bumped normal.
+//! (paper eqs. 16–17, corrected), the dispersion relation, wind seas from the
+//! Pierson–Moskowitz and JONSWAP spectra with directional spreading (`spectrum`), the split
+//! of each pixel's slopes between the resolved normal and the glint BRDF (`footprint`,
+//! `filter_bank`), and the near field's large waves baked into a β2-spline height grid per
+//! frame (`spline`, `near_field`), read through `frame_waves`. Pure functions of position and
+//! time; nothing here knows about light. docs/waves.md has the equations and conventions.
 
 pub mod dispersion;
 pub mod filter_bank;
 pub mod footprint;
+pub mod frame_waves;
+pub mod near_field;
 pub mod spectrum;
 pub mod spline;
 pub mod stokes;

@@ -53,6 +53,18 @@ pub fn basis_derivative(u: f64, tension: f64) -> [f64; 4] {
     ]
 }
 
+/// d²/du² of [`basis`].
+pub fn basis_second_derivative(u: f64, tension: f64) -> [f64; 4] {
+    let delta = tension + 12.0;
+    [
+        12.0 * (1.0 - u) / delta,
+        (2.0 * (6.0 * u - 6.0) + 2.0 * (6.0 * u - 6.0) + 12.0 * u + tension * (12.0 * u - 6.0))
+            / delta,
+        (2.0 * (6.0 - 6.0 * u) - 12.0 * u + tension * (6.0 - 12.0 * u) - 12.0 * u) / delta,
+        12.0 * u / delta,
+    ]
+}
+
 /// Why a grid cannot be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum GridError {
@@ -140,24 +152,93 @@ impl HeightGrid {
 
     /// Height and its analytic gradient (∂h/∂x, ∂h/∂y) at (x, y), periodic.
     pub fn sample(&self, x: f64, y: f64) -> (f64, [f64; 2]) {
+        let jet = self.sample_jet(x, y);
+        (jet.height, jet.gradient)
+    }
+
+    /// Height, gradient and Hessian at (x, y), periodic, all analytic.
+    pub fn sample_jet(&self, x: f64, y: f64) -> SurfaceJet {
         let (gx, gy) = (x / self.spacing_m, y / self.spacing_m);
         let (cx, cy) = (gx.floor(), gy.floor());
-        let (u, v) = (gx - cx, gy - cy);
-        let (bu, du) = (basis(u, self.tension), basis_derivative(u, self.tension));
-        let (bv, dv) = (basis(v, self.tension), basis_derivative(v, self.tension));
+        let along_x = AxisWeights::at(gx - cx, self.tension, self.spacing_m);
+        let along_y = AxisWeights::at(gy - cy, self.tension, self.spacing_m);
         let wrap =
             |c: f64, offset: i64, n: usize| (c as i64 + offset).rem_euclid(n as i64) as usize;
-        let (mut h, mut hx, mut hy) = (0.0, 0.0, 0.0);
+        let columns = [-1, 0, 1, 2].map(|ox| wrap(cx, ox, self.nx));
+        let mut jet = SurfaceJet::default();
         for (b, oy) in (-1..=2).enumerate() {
-            let row = wrap(cy, oy, self.ny) * self.nx;
-            for (a, ox) in (-1..=2).enumerate() {
-                let p = self.control[row + wrap(cx, ox, self.nx)];
-                h += bu[a] * bv[b] * p;
-                hx += du[a] * bv[b] * p;
-                hy += bu[a] * dv[b] * p;
+            let row = &self.control[wrap(cy, oy, self.ny) * self.nx..][..self.nx];
+            // The row's values and x-derivatives, then weighted along y.
+            let (mut value, mut slope, mut curvature) = (0.0, 0.0, 0.0);
+            for (a, &column) in columns.iter().enumerate() {
+                let p = row[column];
+                value += along_x.value[a] * p;
+                slope += along_x.first[a] * p;
+                curvature += along_x.second[a] * p;
+            }
+            jet.height += along_y.value[b] * value;
+            jet.gradient[0] += along_y.value[b] * slope;
+            jet.gradient[1] += along_y.first[b] * value;
+            jet.hessian[0] += along_y.value[b] * curvature;
+            jet.hessian[1] += along_y.first[b] * slope;
+            jet.hessian[2] += along_y.second[b] * value;
+        }
+        jet
+    }
+}
+
+/// The surface's height [m], gradient (∂/∂x, ∂/∂y) and Hessian (xx, xy, yy) [m⁻¹] at a point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SurfaceJet {
+    pub height: f64,
+    pub gradient: [f64; 2],
+    pub hessian: [f64; 3],
+}
+
+/// One axis's weights of the four control points of a span: for the value and for its first
+/// and second derivative with respect to the position along the axis.
+///
+/// A β2-spline surface is a parametric surface: its x, like its height, is the spline of the
+/// control points' x, here the uniform grid. With β2 = 0 that is x = u exactly (the cubic
+/// B-spline reproduces linear functions). With tension it is not: x(u) = Σ (j − 1) b_j(u)
+/// bends toward the knots, so the point at position x has a parameter u ≠ x, found by
+/// Newton's method, and the derivatives follow the chain rule, d/dx = (1/x_u) d/du and
+/// d²/dx² = (d²/du² − x_uu/x_u · d/du)/x_u². Reading the height at u = x instead, as a plain
+/// height field would, puts 8 % errors in the slope at β2 = 1 that no finer grid removes.
+struct AxisWeights {
+    value: [f64; 4],
+    first: [f64; 4],
+    second: [f64; 4],
+}
+
+impl AxisWeights {
+    /// At fraction `t` ∈ [0, 1) of a span of `spacing_m`.
+    fn at(t: f64, tension: f64, spacing_m: f64) -> AxisWeights {
+        let offsets = [-1.0, 0.0, 1.0, 2.0];
+        let dot = |w: [f64; 4]| -> f64 { w.iter().zip(offsets).map(|(w, o)| w * o).sum() };
+        let mut u = t;
+        if tension > 0.0 {
+            // x(u) is monotone on the span (x_u ≥ 12/(β2 + 12) > 0 at the knots and above
+            // it inside), from x(0) = 0 to x(1) = 1: Newton from u = t converges in a few
+            // steps; the bracket keeps every step inside the span.
+            for _ in 0..8 {
+                let step = (dot(basis(u, tension)) - t) / dot(basis_derivative(u, tension));
+                u = (u - step).clamp(0.0, 1.0);
+                if step.abs() < 1e-14 {
+                    break;
+                }
             }
         }
-        (h, [hx / self.spacing_m, hy / self.spacing_m])
+        let value = basis(u, tension);
+        let d_du = basis_derivative(u, tension);
+        let d2_du2 = basis_second_derivative(u, tension);
+        let x_u = dot(d_du) * spacing_m;
+        let x_uu = dot(d2_du2) * spacing_m;
+        AxisWeights {
+            value,
+            first: d_du.map(|w| w / x_u),
+            second: std::array::from_fn(|j| (d2_du2[j] - x_uu / x_u * d_du[j]) / (x_u * x_u)),
+        }
     }
 }
 
@@ -308,6 +389,72 @@ mod tests {
             "{mid} vs {}",
             f(5.5, 3.5)
         );
+    }
+
+    /// The Hessian is the derivative of the gradient, with and without tension.
+    #[test]
+    fn analytic_hessian_matches_finite_differences() {
+        let f = |x: f64, y: f64| 0.3 * (TAU * (x - 0.7 * y) / 9.0).sin();
+        for tension in [0.0, 3.0] {
+            let grid = grid_of(f, 18, 0.5, tension);
+            let h = 1e-6;
+            for (x, y) in [(0.3, 0.9), (4.1, 2.25), (8.7, 6.0)] {
+                let jet = grid.sample_jet(x, y);
+                let gx = |x: f64, y: f64| grid.sample_jet(x, y).gradient;
+                let ddx = (gx(x + h, y)[0] - gx(x - h, y)[0]) / (2.0 * h);
+                let dxy = (gx(x, y + h)[0] - gx(x, y - h)[0]) / (2.0 * h);
+                let dyx = (gx(x + h, y)[1] - gx(x - h, y)[1]) / (2.0 * h);
+                let ddy = (gx(x, y + h)[1] - gx(x, y - h)[1]) / (2.0 * h);
+                let [xx, xy, yy] = jet.hessian;
+                assert!((xx - ddx).abs() < 1e-6, "β2 {tension}: xx {xx} vs {ddx}");
+                assert!((xy - dxy).abs() < 1e-6 && (xy - dyx).abs() < 1e-6);
+                assert!((yy - ddy).abs() < 1e-6, "β2 {tension}: yy {yy} vs {ddy}");
+            }
+        }
+    }
+
+    /// The worst slope and Hessian errors of the spline through a plane wave of unit
+    /// amplitude sampled `per_wavelength` times along x, relative to k and k².
+    fn interpolation_errors(per_wavelength: usize, tension: f64) -> (f64, f64) {
+        let n = per_wavelength * 3;
+        let k = TAU / per_wavelength as f64;
+        let grid = grid_of(|x, _| (k * x).sin(), n, 1.0, tension);
+        let (mut slope, mut curvature) = (0.0f64, 0.0f64);
+        for step in 0..(20 * n) {
+            let x = step as f64 / 20.0;
+            let jet = grid.sample_jet(x, 1.5);
+            slope = slope.max((jet.gradient[0] - k * (k * x).cos()).abs() / k);
+            curvature = curvature.max((jet.hessian[0] + k * k * (k * x).sin()).abs() / (k * k));
+        }
+        (slope, curvature)
+    }
+
+    /// Why the renderer uses β2 = 0 (docs/waves.md §7). The cubic spline meets Hall & Meyer's
+    /// (1976) bounds, (kh)³/24 on the slope and 3(kh)²/8 on the curvature, relative to the
+    /// wave's; with tension the curvature jumps at every knot and the slope error falls only
+    /// in proportion to h. Measured at 16 points per wavelength: 4.9·10⁻⁴ (β2 = 0) and
+    /// 1.2·10⁻² (β2 = 1).
+    #[test]
+    fn the_cubic_spline_is_the_most_accurate_for_smooth_waves() {
+        for per_wavelength in [8, 16, 32] {
+            let kh = TAU / per_wavelength as f64;
+            let (slope, curvature) = interpolation_errors(per_wavelength, 0.0);
+            assert!(
+                slope <= kh.powi(3) / 24.0,
+                "{per_wavelength}: slope {slope}"
+            );
+            assert!(
+                curvature <= 3.0 * kh * kh / 8.0,
+                "{per_wavelength}: {curvature}"
+            );
+        }
+        let (coarse, _) = interpolation_errors(16, 1.0);
+        let (fine, _) = interpolation_errors(32, 1.0);
+        let (cubic, _) = interpolation_errors(16, 0.0);
+        eprintln!("slope error at 16 points: β2 = 0 {cubic:.2e}, β2 = 1 {coarse:.2e}");
+        // First order: halving h halves the error (to 10 %).
+        assert!((coarse / fine - 2.0).abs() < 0.2, "{coarse} / {fine}");
+        assert!(coarse > 10.0 * cubic);
     }
 
     #[test]
