@@ -310,6 +310,7 @@ fn the_near_field_grid_gives_the_direct_sums_normals() {
     prepared.near_field_grid = false;
     gbuffer_pass(&prepared, &settings, offset, &mut target, &|| {});
     let (mut sum, mut worst, mut water, mut differ) = (0.0f64, 0.0f32, 0usize, 0usize);
+    let camera_site = prepared.camera.position_site();
     for (a, b) in with_grid.iter().zip(&target.gbuffer.samples) {
         assert_eq!(a.kind, b.kind);
         if a.kind != SurfaceKind::Water {
@@ -319,7 +320,17 @@ fn the_near_field_grid_gives_the_direct_sums_normals() {
         sum += d as f64;
         worst = worst.max(d);
         water += 1;
-        differ += (d > 0.0) as usize;
+        if d > 0.0 {
+            // Only the grid's region reads the grid.
+            differ += 1;
+            let site = camera_site + a.position.as_dvec3();
+            let plan_position = glam::DVec2::new(site.x, site.y);
+            assert!(
+                plan_position.cmpge(plan.region_min).all()
+                    && plan_position.cmple(plan.region_max).all(),
+                "{plan_position} outside {plan:?}"
+            );
+        }
     }
     eprintln!("{plan:?}");
     eprintln!(
@@ -337,8 +348,8 @@ fn the_near_field_grid_gives_the_direct_sums_normals() {
     // Whole frames at 4 spp, where the grid also gives the pixels' jets their Hessian. The
     // frames agree to a few millionths in the mean. A few samples differ wholly: those whose
     // reflected ray meets the edge of the mirrored shore, where a normal change of 3·10⁻⁶
-    // turns the lookup from the shore to the sky (measured: 126 of 1.5 M channel values
-    // more than 1 % apart, relative L1 difference 3.5·10⁻⁶).
+    // turns the lookup from the shore to the sky (measured: 154 of 1.56 M channel values
+    // more than 1 % apart, relative L1 difference 5.0·10⁻⁶).
     let settings = RenderSettings {
         samples_per_pixel: 4,
         ..settings
@@ -361,4 +372,46 @@ fn the_near_field_grid_gives_the_direct_sums_normals() {
     );
     assert!(relative < 1e-4, "relative L1 difference {relative}");
     assert!(apart * 1000 < values, "{apart} of {values}");
+}
+
+#[test]
+fn a_frame_with_the_near_field_grid_is_the_same_on_one_two_and_eight_threads() {
+    // The census is folded per thread and the grid's rows are baked and solved in parallel:
+    // neither may depend on how the work is split.
+    use aquatint::raster::{RasterTarget, sample_offsets};
+    use aquatint::render::{frame_waves, gbuffer_pass};
+    let scene = aquatint::scene::load_scene(Path::new("scenes/lake-wind.toml")).unwrap();
+    let settings = RenderSettings {
+        width: 960,
+        height: 540,
+        samples_per_pixel: 2,
+        time_s: 0.5,
+    };
+    let prepared = prepare(&scene, &settings).unwrap();
+    let mut target = RasterTarget::new(settings.width, settings.height);
+    gbuffer_pass(
+        &prepared,
+        &settings,
+        sample_offsets(2)[0],
+        &mut target,
+        &|| {},
+    );
+    let plan_on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                frame_waves(&prepared, &settings, &target.gbuffer)
+                    .near_field
+                    .map(|grid| grid.plan().clone())
+            })
+    };
+    let plan = plan_on(1).expect("the lake's near field is baked");
+    assert_eq!(Some(plan.clone()), plan_on(2));
+    assert_eq!(Some(plan), plan_on(8));
+    let with_threads = |n: usize| common::render_on_threads(&prepared, &settings, n);
+    let one = with_threads(1);
+    assert_eq!(one, with_threads(2));
+    assert_eq!(one, with_threads(8));
 }

@@ -130,8 +130,7 @@ fn bathymetry(c: &mut Criterion) {
 }
 
 /// The default scene with and without 16 wind-wave components, 1080p at 4 samples: the
-/// waves issue's +30 % budget; and the near field's height grid against the direct sums, on
-/// the lake and on the bay.
+/// waves issue's +30 % budget; and the near field's height grid against the direct sums.
 fn waves(c: &mut Criterion) {
     let settings = RenderSettings {
         width: 1920,
@@ -149,16 +148,6 @@ fn waves(c: &mut Criterion) {
         (
             "16 wind components, no near-field grid",
             "lake-wind.toml",
-            false,
-        ),
-        (
-            "bay, 2 swells and 16 wind components",
-            "bay-waves.toml",
-            true,
-        ),
-        (
-            "bay, 2 swells and 16 wind components, no near-field grid",
-            "bay-waves.toml",
             false,
         ),
     ] {

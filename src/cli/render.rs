@@ -327,7 +327,7 @@ fn near_field_note(prepared: &PreparedScene, settings: &RenderSettings) -> Strin
             .into(),
         Some(plan) => format!(
             "near-field wave grid: the {} longest of {} wave components baked on {} × {} \
-             points {:.3} m apart, read by {} pixels (footprint ≤ {:.3} m); the rest summed \
+             points {:.3} m apart, read by about {} pixels (footprint ≤ {:.3} m); the rest summed \
              per pixel",
             plan.baked_components,
             prepared.waves.len(),

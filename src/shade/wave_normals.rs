@@ -117,19 +117,33 @@ fn bumped_normal(slope: DVec2, position: DVec3) -> DVec3 {
     normal.lerp(DVec3::Z, t).normalize()
 }
 
+/// Pixels between the samples the census reads, along each axis.
+pub const CENSUS_STRIDE: usize = 4;
+
 /// The census of a pass's water samples by footprint, in site plan coordinates: what the
-/// near field's grid is planned from (`waves::near_field`).
+/// near field's grid is planned from (`waves::near_field`). It reads every
+/// [`CENSUS_STRIDE`]-th sample of every such row, each standing for the stride² pixels
+/// around it: reading the whole G-buffer took as long as baking the grid. A box found
+/// this way may miss the region's outermost pixels; those sum their waves directly.
 pub fn footprint_census(gbuffer: &GBuffer, camera: &PinholeCamera) -> FootprintCensus {
     let camera_site = camera.position_site();
     let focal_px = camera.focal_px();
+    let width = camera.width() as usize;
+    let weight = (CENSUS_STRIDE * CENSUS_STRIDE) as u64;
     gbuffer
         .samples
-        .par_iter()
-        .filter(|g| g.kind == SurfaceKind::Water)
-        .fold(FootprintCensus::default, |mut census, g| {
-            let position = g.position.as_dvec3();
-            let site = camera_site + position;
-            census.add(DVec2::new(site.x, site.y), footprint_m(position, focal_px));
+        .par_chunks(width)
+        .step_by(CENSUS_STRIDE)
+        .fold(FootprintCensus::default, |mut census, row| {
+            for g in row.iter().step_by(CENSUS_STRIDE) {
+                if g.kind != SurfaceKind::Water {
+                    continue;
+                }
+                let position = g.position.as_dvec3();
+                let site = camera_site + position;
+                let plan = DVec2::new(site.x, site.y);
+                census.add(plan, footprint_m(position, focal_px), weight);
+            }
             census
         })
         .reduce(FootprintCensus::default, |a, b| a.merge(&b))

@@ -92,14 +92,15 @@ impl Default for FootprintCensus {
 }
 
 impl FootprintCensus {
-    /// Counts one water pixel at site plan position `plan` with footprint `footprint_m`.
-    /// Footprints beyond the last bin (or not finite) are left out: no grid is read there.
-    pub fn add(&mut self, plan: DVec2, footprint_m: f64) {
+    /// Counts `pixels` water pixels at site plan position `plan` with footprint
+    /// `footprint_m` (a census may read one sample for several pixels). Footprints beyond
+    /// the last bin (or not finite) are left out: no grid is read there.
+    pub fn add(&mut self, plan: DVec2, footprint_m: f64, pixels: u64) {
         let Some(index) = bin_of(footprint_m) else {
             return;
         };
         let bin = &mut self.bins[index];
-        bin.count += 1;
+        bin.count += pixels;
         bin.min = bin.min.min(plan);
         bin.max = bin.max.max(plan);
     }
@@ -142,31 +143,43 @@ impl FootprintCensus {
     }
 }
 
+/// 2^(q/4) for q = 0..3, the steps of a quarter octave.
+const QUARTER_STEPS: [f64; 4] = [
+    1.0,
+    1.189_207_115_002_721,
+    std::f64::consts::SQRT_2,
+    1.681_792_830_507_429,
+];
+
+/// The bin (lower, upper] holding `footprint_m`, from its exponent and mantissa (no
+/// logarithm: the census runs over every water sample of a pass).
 fn bin_of(footprint_m: f64) -> Option<usize> {
-    if footprint_m <= 0.0 {
-        return Some(0);
-    }
     if !footprint_m.is_finite() {
         return None;
     }
-    let position = ((footprint_m.log2() - MIN_OCTAVE) * BINS_PER_OCTAVE).floor();
-    if position >= BIN_COUNT as f64 {
-        return None;
+    if footprint_m < f64::MIN_POSITIVE {
+        return Some(0);
     }
-    // The logarithm rounds: settle on the bin whose edges hold the footprint exactly,
-    // (lower, upper], so that every counted footprint is at most its bin's upper edge.
-    let mut index = position.max(0.0) as usize;
-    while index + 1 < BIN_COUNT && footprint_m > bin_upper_edge(index) {
-        index += 1;
+    let bits = footprint_m.to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let mantissa = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
+    let quarter = QUARTER_STEPS
+        .iter()
+        .filter(|&&step| mantissa > step)
+        .count() as i64;
+    let index = (exponent - MIN_OCTAVE as i64) * BINS_PER_OCTAVE as i64 + quarter - 1;
+    match usize::try_from(index) {
+        Err(_) => Some(0),
+        Ok(index) => (index < BIN_COUNT).then_some(index),
     }
-    while index > 0 && footprint_m <= bin_upper_edge(index - 1) {
-        index -= 1;
-    }
-    (footprint_m <= bin_upper_edge(index)).then_some(index)
 }
 
+/// The largest footprint of bin `index`: 2^((index + 1)/4 + MIN_OCTAVE), exactly as
+/// `bin_of` divides.
 fn bin_upper_edge(index: usize) -> f64 {
-    ((index + 1) as f64 / BINS_PER_OCTAVE + MIN_OCTAVE).exp2()
+    let edge = index as i64 + 1;
+    let octave = edge.div_euclid(BINS_PER_OCTAVE as i64) + MIN_OCTAVE as i64;
+    2f64.powi(octave as i32) * QUARTER_STEPS[edge.rem_euclid(BINS_PER_OCTAVE as i64) as usize]
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -178,11 +191,13 @@ struct Region {
 }
 
 /// What one pixel's lookup and one grid point cost, in units of one component's filtered sum
-/// with its Hessian at one pixel (the work a baked component saves). Estimates from the
+/// with its Hessian at one pixel (the work a baked component saves). Estimated from the
 /// operation counts: a component's sum is a sin/cos polynomial and about 30 multiply-adds;
 /// a lookup evaluates 3 × 4 basis polynomials per axis and 80 multiply-adds over 16 control
 /// points; a grid point takes a rotation (6 flops) per component and its share of the row
-/// and column solves. docs/performance.md measures the outcome on whole frames.
+/// and column solves. Callgrind on `lake-wind` (docs/performance.md) counts 104
+/// instructions per component and pixel for the direct sum, and the stage that reads the grid
+/// 21 % cheaper with it than without.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CostModel {
     pub lookup: f64,
@@ -343,12 +358,14 @@ impl NearFieldGrid {
                 }
             });
         let grid = HeightGrid::interpolating(plan.nx, plan.ny, plan.spacing_m, TENSION, &heights)?;
-        let variance = |indices: &mut dyn Iterator<Item = &usize>| -> f64 {
-            indices
+        // The baked components' whole slope variance, of the explicit waves or of the wind's.
+        let baked_variance = |explicit: bool| -> f64 {
+            baked
+                .iter()
+                .filter(|&&i| (i < explicit_count) == explicit)
                 .map(|&i| harmonic_mean_square_slopes(&waves[i]).iter().sum::<f64>())
                 .sum()
         };
-        let is_explicit = |&&i: &&usize| i < explicit_count;
         let rest_of = |explicit: bool| -> FilterBank {
             // In input order, as the full banks get them: their sort by wavelength is stable,
             // so equal wavelengths sum in the same order with and without the grid.
@@ -361,8 +378,8 @@ impl NearFieldGrid {
             FilterBank::new(&chosen.iter().map(|&i| waves[i]).collect::<Vec<_>>())
         };
         Ok(NearFieldGrid {
-            baked_explicit_variance: variance(&mut baked.iter().filter(is_explicit)),
-            baked_wind_variance: variance(&mut baked.iter().filter(|i| !is_explicit(i))),
+            baked_explicit_variance: baked_variance(true),
+            baked_wind_variance: baked_variance(false),
             explicit_rest: rest_of(true),
             wind_rest: rest_of(false),
             origin,
@@ -490,7 +507,7 @@ mod tests {
         for j in 0..400 {
             for i in 0..600 {
                 let plan = SITE + DVec2::new(i as f64 * 0.1, j as f64 * 0.1);
-                census.add(plan, 0.005 * 1000f64.powf(j as f64 / 399.0));
+                census.add(plan, 0.005 * 1000f64.powf(j as f64 / 399.0), 1);
             }
         }
         census
@@ -498,21 +515,31 @@ mod tests {
 
     #[test]
     fn the_census_bins_contain_their_footprints_and_merge_in_any_order() {
-        for footprint in [0.0, 1e-9, 0.01, 0.0625, 0.3, 1.0, 17.0] {
-            let index = bin_of(footprint).unwrap();
+        let mut footprints = vec![-1.0, 0.0, 1e-9, 0.01, 0.0625, 0.3, 1.0, 17.0];
+        footprints.extend((0..BIN_COUNT).map(bin_upper_edge));
+        footprints.extend((0..BIN_COUNT).map(|i| bin_upper_edge(i) * (1.0 + f64::EPSILON)));
+        footprints.extend((0..10_000).map(|i| 1e-5 * 1.0021f64.powi(i)));
+        for footprint in footprints {
+            let Some(index) = bin_of(footprint) else {
+                assert!(footprint > bin_upper_edge(BIN_COUNT - 1), "{footprint}");
+                continue;
+            };
             assert!(footprint <= bin_upper_edge(index), "{footprint}");
             assert!(
                 index == 0 || footprint > bin_upper_edge(index - 1),
                 "{footprint}"
             );
         }
+        // 4 bins per octave from 2⁻¹⁶ m: bin 63 ends at 1 m.
+        assert_eq!(bin_upper_edge(63), 1.0);
+        assert!((bin_upper_edge(64) / 2f64.powf(0.25) - 1.0).abs() < 1e-15);
         assert_eq!(bin_of(f64::INFINITY), None);
         assert_eq!(bin_of(f64::NAN), None);
         assert_eq!(bin_of(1e9), None);
         let (mut a, mut b) = (FootprintCensus::default(), FootprintCensus::default());
-        a.add(DVec2::new(1.0, 2.0), 0.1);
-        b.add(DVec2::new(-3.0, 5.0), 0.1);
-        b.add(DVec2::new(0.0, 0.0), 4.0);
+        a.add(DVec2::new(1.0, 2.0), 0.1, 1);
+        b.add(DVec2::new(-3.0, 5.0), 0.1, 1);
+        b.add(DVec2::new(0.0, 0.0), 4.0, 1);
         assert_eq!(a.clone().merge(&b), b.clone().merge(&a));
         let region = a.merge(&b).region_at_most(0.2).unwrap();
         assert_eq!(region.pixels, 2);
@@ -532,7 +559,7 @@ mod tests {
         // Only far water: nothing is fully resolved at the grid's spacing.
         let mut far = FootprintCensus::default();
         for i in 0..10_000 {
-            far.add(SITE + DVec2::new(i as f64, 0.0), 5.0);
+            far.add(SITE + DVec2::new(i as f64, 0.0), 5.0, 1);
         }
         assert_eq!(NearFieldPlan::choose(&waves, &far, &COST_MODEL), None);
         assert_eq!(NearFieldPlan::choose(&[], &census(), &COST_MODEL), None);

@@ -15,6 +15,8 @@
 //! solved for, row by row and then column by column, from the cyclic tridiagonal system that
 //! makes the surface pass through every sample.
 
+use rayon::prelude::*;
+
 /// Basis weights at u ∈ [0, 1] for tension β2.
 pub fn basis(u: f64, tension: f64) -> [f64; 4] {
     let delta = tension + 12.0;
@@ -120,18 +122,20 @@ impl HeightGrid {
         // tridiagonal system, diagonally dominant for β2 ≥ 0, solved per row then per column.
         let (side, diagonal) = (2.0 / (tension + 12.0), (tension + 8.0) / (tension + 12.0));
         let mut control = samples.to_vec();
-        for row in control.chunks_exact_mut(nx) {
-            let solved = solve_cyclic(side, diagonal, row);
-            row.copy_from_slice(&solved);
-        }
-        for i in 0..nx {
-            let column: Vec<f64> = (0..ny).map(|j| control[j * nx + i]).collect();
-            for (j, v) in solve_cyclic(side, diagonal, &column)
-                .into_iter()
-                .enumerate()
-            {
-                control[j * nx + i] = v;
-            }
+        let along_x = CyclicSolver::new(nx, side, diagonal);
+        control
+            .par_chunks_exact_mut(nx)
+            .for_each(|row| along_x.solve_in_place(row));
+        // The columns as rows of the transpose, solved the same way, and transposed back.
+        let mut transposed: Vec<f64> = (0..nx * ny)
+            .map(|k| control[(k % ny) * nx + k / ny])
+            .collect();
+        let along_y = CyclicSolver::new(ny, side, diagonal);
+        transposed
+            .par_chunks_exact_mut(ny)
+            .for_each(|column| along_y.solve_in_place(column));
+        for (k, value) in control.iter_mut().enumerate() {
+            *value = transposed[(k % nx) * ny + k / nx];
         }
         Ok(HeightGrid {
             nx,
@@ -162,12 +166,11 @@ impl HeightGrid {
         let (cx, cy) = (gx.floor(), gy.floor());
         let along_x = AxisWeights::at(gx - cx, self.tension, self.spacing_m);
         let along_y = AxisWeights::at(gy - cy, self.tension, self.spacing_m);
-        let wrap =
-            |c: f64, offset: i64, n: usize| (c as i64 + offset).rem_euclid(n as i64) as usize;
-        let columns = [-1, 0, 1, 2].map(|ox| wrap(cx, ox, self.nx));
+        let columns = span_indices(cx, self.nx);
+        let rows = span_indices(cy, self.ny);
         let mut jet = SurfaceJet::default();
-        for (b, oy) in (-1..=2).enumerate() {
-            let row = &self.control[wrap(cy, oy, self.ny) * self.nx..][..self.nx];
+        for (b, &row_index) in rows.iter().enumerate() {
+            let row = &self.control[row_index * self.nx..][..self.nx];
             // The row's values and x-derivatives, then weighted along y.
             let (mut value, mut slope, mut curvature) = (0.0, 0.0, 0.0);
             for (a, &column) in columns.iter().enumerate() {
@@ -185,6 +188,18 @@ impl HeightGrid {
         }
         jet
     }
+}
+
+/// The four control points' indices of the span starting at grid line `c`, wrapped around a
+/// period of `n` (a plain range away from the edges, where nearly every lookup falls).
+#[inline]
+fn span_indices(c: f64, n: usize) -> [usize; 4] {
+    let first = c as i64 - 1;
+    if first >= 0 && first + 3 < n as i64 {
+        let first = first as usize;
+        return [first, first + 1, first + 2, first + 3];
+    }
+    [0, 1, 2, 3].map(|k| (first + k).rem_euclid(n as i64) as usize)
 }
 
 /// The surface's height [m], gradient (∂/∂x, ∂/∂y) and Hessian (xx, xy, yy) [m⁻¹] at a point.
@@ -214,19 +229,26 @@ struct AxisWeights {
 impl AxisWeights {
     /// At fraction `t` ∈ [0, 1) of a span of `spacing_m`.
     fn at(t: f64, tension: f64, spacing_m: f64) -> AxisWeights {
+        if tension == 0.0 {
+            // The cubic B-spline reproduces x: x = u, x_u = 1, x_uu = 0.
+            let inverse = 1.0 / spacing_m;
+            return AxisWeights {
+                value: basis(t, 0.0),
+                first: basis_derivative(t, 0.0).map(|w| w * inverse),
+                second: basis_second_derivative(t, 0.0).map(|w| w * inverse * inverse),
+            };
+        }
         let offsets = [-1.0, 0.0, 1.0, 2.0];
         let dot = |w: [f64; 4]| -> f64 { w.iter().zip(offsets).map(|(w, o)| w * o).sum() };
+        // x(u) is monotone on the span (x_u ≥ 12/(β2 + 12) > 0 at the knots and above it
+        // inside), from x(0) = 0 to x(1) = 1: Newton from u = t converges in a few steps; the
+        // bracket keeps every step inside the span.
         let mut u = t;
-        if tension > 0.0 {
-            // x(u) is monotone on the span (x_u ≥ 12/(β2 + 12) > 0 at the knots and above
-            // it inside), from x(0) = 0 to x(1) = 1: Newton from u = t converges in a few
-            // steps; the bracket keeps every step inside the span.
-            for _ in 0..8 {
-                let step = (dot(basis(u, tension)) - t) / dot(basis_derivative(u, tension));
-                u = (u - step).clamp(0.0, 1.0);
-                if step.abs() < 1e-14 {
-                    break;
-                }
+        for _ in 0..8 {
+            let step = (dot(basis(u, tension)) - t) / dot(basis_derivative(u, tension));
+            u = (u - step).clamp(0.0, 1.0);
+            if step.abs() < 1e-14 {
+                break;
             }
         }
         let value = basis(u, tension);
@@ -242,38 +264,75 @@ impl AxisWeights {
     }
 }
 
-/// Solves the cyclic tridiagonal system s·x_{i−1} + d·x_i + s·x_{i+1} = r_i (indices mod n) by
-/// the Sherman–Morrison form of the Thomas algorithm.
-fn solve_cyclic(side: f64, diagonal: f64, rhs: &[f64]) -> Vec<f64> {
-    let n = rhs.len();
-    // A = T + u vᵀ with T tridiagonal: corners moved into the rank-one term (γ = −d).
-    let gamma = -diagonal;
-    let mut main = vec![diagonal; n];
-    main[0] = diagonal - gamma;
-    main[n - 1] = diagonal - side * side / gamma;
-    let thomas = |r: &[f64]| -> Vec<f64> {
-        let mut c = vec![0.0; n];
-        let mut d = vec![0.0; n];
-        c[0] = side / main[0];
-        d[0] = r[0] / main[0];
+/// The cyclic tridiagonal system s·x_{i−1} + d·x_i + s·x_{i+1} = r_i (indices mod n, d > 2s)
+/// factored once, for the many rows of a grid that share it: the Sherman–Morrison form of
+/// the Thomas algorithm, whose elimination multipliers and correction vector depend only on
+/// n, s and d.
+struct CyclicSolver {
+    side: f64,
+    /// Thomas's c_i and 1/m_i of the tridiagonal part T (the corners moved into u vᵀ).
+    upper: Vec<f64>,
+    inverse_pivot: Vec<f64>,
+    /// T⁻¹u, and the factor that turns T⁻¹r into A⁻¹r: x = y − z (v·y)/(1 + v·z).
+    correction: Vec<f64>,
+    v_first: f64,
+    v_last: f64,
+    correction_denominator: f64,
+}
+
+impl CyclicSolver {
+    fn new(n: usize, side: f64, diagonal: f64) -> CyclicSolver {
+        // A = T + u vᵀ with u = (γ, 0, …, 0, s), v = (1, 0, …, 0, s/γ), γ = −d.
+        let gamma = -diagonal;
+        let mut main = vec![diagonal; n];
+        main[0] = diagonal - gamma;
+        main[n - 1] = diagonal - side * side / gamma;
+        let mut upper = vec![0.0; n];
+        let mut inverse_pivot = vec![0.0; n];
+        inverse_pivot[0] = 1.0 / main[0];
+        upper[0] = side * inverse_pivot[0];
         for i in 1..n {
-            let m = main[i] - side * c[i - 1];
-            c[i] = side / m;
-            d[i] = (r[i] - side * d[i - 1]) / m;
+            inverse_pivot[i] = 1.0 / (main[i] - side * upper[i - 1]);
+            upper[i] = side * inverse_pivot[i];
         }
-        let mut x = d;
+        let mut solver = CyclicSolver {
+            side,
+            upper,
+            inverse_pivot,
+            correction: vec![0.0; n],
+            v_first: 1.0,
+            v_last: side / gamma,
+            correction_denominator: 1.0,
+        };
+        let mut u = vec![0.0; n];
+        u[0] = gamma;
+        u[n - 1] = side;
+        solver.thomas_in_place(&mut u);
+        solver.correction_denominator = 1.0 + solver.v_first * u[0] + solver.v_last * u[n - 1];
+        solver.correction = u;
+        solver
+    }
+
+    fn thomas_in_place(&self, x: &mut [f64]) {
+        let n = x.len();
+        x[0] *= self.inverse_pivot[0];
+        for i in 1..n {
+            x[i] = (x[i] - self.side * x[i - 1]) * self.inverse_pivot[i];
+        }
         for i in (0..n - 1).rev() {
-            x[i] -= c[i] * x[i + 1];
+            x[i] -= self.upper[i] * x[i + 1];
         }
-        x
-    };
-    let x = thomas(rhs);
-    let mut u = vec![0.0; n];
-    u[0] = gamma;
-    u[n - 1] = side;
-    let z = thomas(&u);
-    let factor = (x[0] + side / gamma * x[n - 1]) / (1.0 + z[0] + side / gamma * z[n - 1]);
-    x.iter().zip(&z).map(|(xi, zi)| xi - factor * zi).collect()
+    }
+
+    /// Replaces the right-hand side `r` by the solution.
+    fn solve_in_place(&self, r: &mut [f64]) {
+        self.thomas_in_place(r);
+        let n = r.len();
+        let factor = (self.v_first * r[0] + self.v_last * r[n - 1]) / self.correction_denominator;
+        for (x, z) in r.iter_mut().zip(&self.correction) {
+            *x -= factor * z;
+        }
+    }
 }
 
 #[cfg(test)]
