@@ -165,6 +165,18 @@ fn the_waves_move_with_time() {
     );
 }
 
+/// `scenes/lake-wind.toml` and settings for 960 × 540 at `samples` per pixel and `time_s`.
+fn lake_wind_at_960x540(samples: u32, time_s: f64) -> (Scene, RenderSettings) {
+    let scene = aquatint::scene::load_scene(Path::new("scenes/lake-wind.toml")).unwrap();
+    let settings = RenderSettings {
+        width: 960,
+        height: 540,
+        samples_per_pixel: samples,
+        time_s,
+    };
+    (scene, settings)
+}
+
 fn scratch(name: &str) -> PathBuf {
     common::scratch("waves-render", name)
 }
@@ -230,13 +242,7 @@ fn per_pixel_jets_give_the_per_sample_normals_to_within_the_expansion() {
     use aquatint::raster::{RasterTarget, sample_offsets};
     use aquatint::render::{frame_waves, gbuffer_pass, wave_jets};
     use aquatint::shade::wave_normals::bump_water_normals;
-    let scene = aquatint::scene::load_scene(Path::new("scenes/lake-wind.toml")).unwrap();
-    let settings = RenderSettings {
-        width: 960,
-        height: 540,
-        samples_per_pixel: 4,
-        time_s: 0.0,
-    };
+    let (scene, settings) = lake_wind_at_960x540(4, 0.0);
     // The direct sums alone (no near-field grid), so that only the expansion differs.
     let mut prepared = prepare(&scene, &settings).unwrap();
     prepared.near_field_grid = false;
@@ -281,13 +287,7 @@ fn the_near_field_grid_gives_the_direct_sums_normals() {
     use aquatint::raster::{RasterTarget, sample_offsets};
     use aquatint::render::{frame_waves, gbuffer_pass};
     use aquatint::waves::near_field::{SAMPLES_PER_WAVELENGTH, shortest_wavelength_m};
-    let scene = aquatint::scene::load_scene(Path::new("scenes/lake-wind.toml")).unwrap();
-    let settings = RenderSettings {
-        width: 960,
-        height: 540,
-        samples_per_pixel: 1,
-        time_s: 3.0,
-    };
+    let (scene, settings) = lake_wind_at_960x540(1, 3.0);
     let mut prepared = prepare(&scene, &settings).unwrap();
     let offset = sample_offsets(1)[0];
     let mut target = RasterTarget::new(settings.width, settings.height);
@@ -380,13 +380,7 @@ fn a_frame_with_the_near_field_grid_is_the_same_on_one_two_and_eight_threads() {
     // neither may depend on how the work is split.
     use aquatint::raster::{RasterTarget, sample_offsets};
     use aquatint::render::{frame_waves, gbuffer_pass};
-    let scene = aquatint::scene::load_scene(Path::new("scenes/lake-wind.toml")).unwrap();
-    let settings = RenderSettings {
-        width: 960,
-        height: 540,
-        samples_per_pixel: 2,
-        time_s: 0.5,
-    };
+    let (scene, settings) = lake_wind_at_960x540(2, 0.5);
     let prepared = prepare(&scene, &settings).unwrap();
     let mut target = RasterTarget::new(settings.width, settings.height);
     gbuffer_pass(

@@ -37,10 +37,11 @@ pub fn footprint_m(position: DVec3, focal_px: f64) -> f64 {
 ///
 /// `waves` has the scene's `[[waves]]` and the components drawn from the wind's spectrum
 /// (and the near field's grid of the long ones, `waves::near_field`); `wind_slope_variance`
-/// is the whole wind sea's mean-square slope by Cox–Munk's fit. The wind's components are only its long-wave part: the lobe gets what the pixel does
-/// not resolve of the whole, σ²_CM − σ²_resolved(wind) (physics.md §6.2), but never less than
-/// the wind components' own unresolved part (at light wind they alone can exceed Cox–Munk's
-/// total, docs/waves.md). The explicit waves (a swell) are not part of Cox–Munk's fit: their
+/// is the whole wind sea's mean-square slope by Cox–Munk's fit. The wind's components are
+/// only its long-wave part: the lobe gets what the pixel does not resolve of the whole,
+/// σ²_CM − σ²_resolved(wind) (physics.md §6.2), but never less than the wind components'
+/// own unresolved part (at light wind they alone can exceed Cox–Munk's total,
+/// docs/waves.md). The explicit waves (a swell) are not part of Cox–Munk's fit: their
 /// unresolved part is added on top.
 ///
 /// With `jets`, a sample whose pixel has one takes its slope from the pixel's expansion
