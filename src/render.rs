@@ -684,7 +684,7 @@ pub fn frame_waves<'a>(
         })
         .flatten()
         .and_then(|plan| {
-            // Only a grid under 4 × 4 points is refused, and a plan has at least 33 × 33.
+            // Only a grid under 4 × 4 points is refused, and a plan has at least 37 × 37.
             NearFieldGrid::bake(
                 plan,
                 &prepared.waves,

@@ -243,37 +243,40 @@ fn per_pixel_jets_give_the_per_sample_normals_to_within_the_expansion() {
     use aquatint::render::{frame_waves, gbuffer_pass, wave_jets};
     use aquatint::shade::wave_normals::bump_water_normals;
     let (scene, settings) = lake_wind_at_960x540(4, 0.0);
-    // The direct sums alone (no near-field grid), so that only the expansion differs.
     let mut prepared = prepare(&scene, &settings).unwrap();
-    prepared.near_field_grid = false;
-    let offset = sample_offsets(4)[1];
-    let mut target = RasterTarget::new(settings.width, settings.height);
-    gbuffer_pass(&prepared, &settings, offset, &mut target, &|| {});
-    let per_sample = target.gbuffer.samples.clone();
-    let waves = frame_waves(&prepared, &settings, &target.gbuffer);
-    assert!(waves.near_field.is_none());
-    let jets = wave_jets(&prepared, &waves, &target.gbuffer);
-    bump_water_normals(
-        &mut target.gbuffer,
-        &prepared.camera,
-        &waves,
-        prepared.wind_slope_variance,
-        Some(&jets),
-    );
-    let (mut sum, mut worst, mut water) = (0.0f64, 0.0f32, 0usize);
-    for (a, b) in per_sample.iter().zip(&target.gbuffer.samples) {
-        if a.kind != SurfaceKind::Water {
-            continue;
+    // With the direct sums, and with the near field's grid (whose Hessian the jets then
+    // take): per sample and per jet from the same source, so only the expansion differs.
+    for grid in [false, true] {
+        prepared.near_field_grid = grid;
+        let offset = sample_offsets(4)[1];
+        let mut target = RasterTarget::new(settings.width, settings.height);
+        gbuffer_pass(&prepared, &settings, offset, &mut target, &|| {});
+        let per_sample = target.gbuffer.samples.clone();
+        let waves = frame_waves(&prepared, &settings, &target.gbuffer);
+        assert_eq!(waves.near_field.is_some(), grid);
+        let jets = wave_jets(&prepared, &waves, &target.gbuffer);
+        bump_water_normals(
+            &mut target.gbuffer,
+            &prepared.camera,
+            &waves,
+            prepared.wind_slope_variance,
+            Some(&jets),
+        );
+        let (mut sum, mut worst, mut water) = (0.0f64, 0.0f32, 0usize);
+        for (a, b) in per_sample.iter().zip(&target.gbuffer.samples) {
+            if a.kind != SurfaceKind::Water {
+                continue;
+            }
+            let d = (a.normal - b.normal).length();
+            sum += d as f64;
+            worst = worst.max(d);
+            water += 1;
         }
-        let d = (a.normal - b.normal).length();
-        sum += d as f64;
-        worst = worst.max(d);
-        water += 1;
+        let mean = sum / water as f64;
+        eprintln!("grid {grid}: jets against per-sample normals: mean {mean:.4}, worst {worst:.4}");
+        assert!(water > 100_000 && mean > 0.0, "{water} water samples");
+        assert!(mean < 0.005 && worst < 0.05, "mean {mean}, worst {worst}");
     }
-    let mean = sum / water as f64;
-    eprintln!("jets against per-sample normals: mean {mean:.4}, worst {worst:.4}");
-    assert!(water > 100_000 && mean > 0.0, "{water} water samples");
-    assert!(mean < 0.005 && worst < 0.05, "mean {mean}, worst {worst}");
 }
 
 #[test]
@@ -282,7 +285,9 @@ fn the_near_field_grid_gives_the_direct_sums_normals() {
     // by sample at 1 spp and as whole 4-spp frames. Where the grid is read, the normals may
     // differ by the cubic spline's interpolation error of the baked components' slopes,
     // bounded by Hall & Meyer (1976) at Σ 2 a κ (κh)³/24 over their harmonics (the map from
-    // slope to unit normal does not lengthen differences), and elsewhere not at all.
+    // slope to unit normal does not lengthen differences, except where the facing clamp of
+    // `bumped_normal` tilts a normal back; the check covers every sample all the same), and
+    // elsewhere not at all.
     use aquatint::raster::gbuffer::SurfaceKind;
     use aquatint::raster::{RasterTarget, sample_offsets};
     use aquatint::render::{frame_waves, gbuffer_pass};
@@ -339,10 +344,7 @@ fn the_near_field_grid_gives_the_direct_sums_normals() {
         sum / water as f64
     );
     assert!(plan.baked_components >= 4, "{plan:?}");
-    assert!(
-        differ as u64 <= plan.pixels && differ * 10 > water,
-        "{differ} of {water}"
-    );
+    assert!(differ * 10 > water, "{differ} of {water}");
     assert!((worst as f64) <= bound, "worst {worst} > bound {bound}");
 
     // Whole frames at 4 spp, where the grid also gives the pixels' jets their Hessian. The

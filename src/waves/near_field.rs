@@ -8,21 +8,20 @@
 //!   [`SAMPLES_PER_WAVELENGTH`] h long. The interpolating cubic spline's slope error is
 //!   then at most (kh)³/24 of the slope's amplitude (Hall & Meyer 1976), 0.25 % at 16
 //!   samples per wavelength, and measured at 0.05 % (`spline` tests).
-//! * The grid is read only where the footprint L ≤ 2h. There every baked harmonic is at
-//!   least 8 L long, where the filter gives it the weight 1 (`footprint::RESOLVED_RATIO`).
-//!   So the baked sum is the filtered sum of those components, and their whole slope
-//!   variance is resolved.
+//! * The grid is read only where the footprint L is at most the edge of the census bin at or
+//!   below 2h (a little less than 2h). There every baked harmonic is at least 8 L long,
+//!   where the filter gives it the weight 1 (`footprint::RESOLVED_RATIO`). So the baked sum
+//!   is the filtered sum of those components, and their whole slope variance is resolved.
 //! * Farther out, and for the components too short to bake, the filter banks sum directly
-//!   as before. The two meet where L = 2h. The normal's step there is the spline's
-//!   interpolation error, well under a thousandth of the baked slope (measured in
-//!   tests/waves_render.rs).
+//!   as before. The normal's step where the two meet is the spline's interpolation error,
+//!   well under a thousandth of the baked slope (measured in tests/waves_render.rs).
 //!
-//! The grid covers the bounding box of the pass's water pixels with L ≤ 2h, plus
+//! The grid covers the bounding box of the census's water pixels with such footprints, plus
 //! [`MARGIN_CELLS`] on every side. The spline is periodic (`spline::HeightGrid`) while the
 //! waves over the box are not, so the solve sees a jump at the seam. Its effect on the
 //! control points falls by 2 − √3 = 0.268 per cell for β2 = 0 (the root of the knot
-//! stencil 2r² + 8r + 2 = 0), so it is below 10⁻⁹ of the jump after 16 cells, and only the
-//! box itself is read.
+//! stencil 2r² + 8r + 2 = 0). A read inside the box uses control points at least 16 cells
+//! from the seam, where the effect is below 10⁻⁹ of the jump.
 //!
 //! The spacing is chosen per frame from the pass's census of footprints. Each candidate
 //! bakes the components down to one of the wavelengths. It is scored by the component sums
@@ -43,14 +42,16 @@ pub const SAMPLES_PER_WAVELENGTH: f64 = 16.0;
 /// shortest baked harmonic is at least `RESOLVED_RATIO` footprints long, so that the filter
 /// gives every baked component the weight 1.
 pub const FOOTPRINT_PER_SPACING: f64 = SAMPLES_PER_WAVELENGTH / RESOLVED_RATIO;
-/// Cells beyond the read region on each side, where the periodic seam dies out.
-pub const MARGIN_CELLS: usize = 16;
-/// The most grid points a frame builds (2048² f64 control points: 32 MiB).
+/// Cells beyond the read region on each side, where the periodic seam dies out: a read
+/// reaches two cells beyond the box, so 16 cells remain to the seam.
+pub const MARGIN_CELLS: usize = 18;
+/// The most grid points a frame builds (2048² f64 points: 32 MiB per copy, three copies at
+/// most while the grid is solved).
 pub const MAX_NODES: usize = 2048 * 2048;
 /// The spline's tension. β2 = 0, the cubic B-spline, is measured the most accurate for a
-/// smooth wave: its slope error falls as h³, while any tension adds a curvature jump at every
-/// knot and the error falls only as h (1.2 % at β2 = 1 and 16 points per wavelength; docs/
-/// waves.md §7).
+/// smooth wave: its slope error falls as h³, while with any tension it falls only as h
+/// (1.2 % at β2 = 1 and 16 points per wavelength) and the curvature keeps an error of about
+/// a third (docs/waves.md §7).
 pub const TENSION: f64 = 0.0;
 
 /// Footprint bins per octave in the census.
@@ -343,6 +344,9 @@ impl NearFieldGrid {
         explicit_count: usize,
         time_s: f64,
     ) -> Result<NearFieldGrid, GridError> {
+        if plan.nx < 4 || plan.ny < 4 {
+            return Err(GridError::TooSmall(plan.nx, plan.ny));
+        }
         let order = baking_order(waves);
         let (baked, rest) = order.split_at(plan.baked_components.min(order.len()));
         let origin = plan.region_min - DVec2::splat(MARGIN_CELLS as f64 * plan.spacing_m);
@@ -435,8 +439,8 @@ impl NearFieldGrid {
 
 /// Adds `wave`'s heights at time `time_s` to a row of grid points starting at (`x0`, `y`),
 /// `spacing_m` apart. The phase advances by a fixed rotation from point to point, so a row
-/// takes one sin/cos per component; rounding grows by about 10⁻¹⁶ per step, under 10⁻¹² over
-/// the longest row.
+/// takes one sin/cos per component; rounding grows by about 10⁻¹⁶ per step, under 10⁻¹¹
+/// over the longest possible row.
 fn add_row_heights(
     row: &mut [f64],
     wave: &StokesWave,

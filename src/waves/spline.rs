@@ -162,7 +162,8 @@ impl HeightGrid {
 
     /// Height, gradient and Hessian at (x, y), periodic, all analytic.
     pub fn sample_jet(&self, x: f64, y: f64) -> SurfaceJet {
-        let (gx, gy) = (x / self.spacing_m, y / self.spacing_m);
+        let gx = into_period(x / self.spacing_m, self.nx);
+        let gy = into_period(y / self.spacing_m, self.ny);
         let (cx, cy) = (gx.floor(), gy.floor());
         let along_x = AxisWeights::at(gx - cx, self.tension, self.spacing_m);
         let along_y = AxisWeights::at(gy - cy, self.tension, self.spacing_m);
@@ -187,6 +188,18 @@ impl HeightGrid {
             jet.hessian[2] += along_y.second[b] * value;
         }
         jet
+    }
+}
+
+/// `g` (in cells) moved into one period [0, n), so that a span's indices stay small for any
+/// finite input; a non-finite one gives NaN, not a panic. Inside the period (nearly every
+/// lookup) it is left alone: `rem_euclid` is a library call.
+#[inline]
+fn into_period(g: f64, n: usize) -> f64 {
+    if (0.0..n as f64).contains(&g) {
+        g
+    } else {
+        g.rem_euclid(n as f64)
     }
 }
 
@@ -490,9 +503,10 @@ mod tests {
 
     /// Why the renderer uses β2 = 0 (docs/waves.md §7). The cubic spline meets Hall & Meyer's
     /// (1976) bounds, (kh)³/24 on the slope and 3(kh)²/8 on the curvature, relative to the
-    /// wave's; with tension the curvature jumps at every knot and the slope error falls only
-    /// in proportion to h. Measured at 16 points per wavelength: 4.9·10⁻⁴ (β2 = 0) and
-    /// 1.2·10⁻² (β2 = 1).
+    /// wave's. With tension the interpolant converges to the wave only to first order: the
+    /// slope error halves when h halves, and the curvature keeps an error of about a third
+    /// of the wave's at any h. Measured at 16 points per wavelength: slope 4.9·10⁻⁴
+    /// (β2 = 0) and 1.2·10⁻² (β2 = 1).
     #[test]
     fn the_cubic_spline_is_the_most_accurate_for_smooth_waves() {
         for per_wavelength in [8, 16, 32] {
@@ -507,13 +521,35 @@ mod tests {
                 "{per_wavelength}: {curvature}"
             );
         }
-        let (coarse, _) = interpolation_errors(16, 1.0);
-        let (fine, _) = interpolation_errors(32, 1.0);
+        let (coarse, coarse_curvature) = interpolation_errors(16, 1.0);
+        let (fine, fine_curvature) = interpolation_errors(32, 1.0);
         let (cubic, _) = interpolation_errors(16, 0.0);
-        eprintln!("slope error at 16 points: β2 = 0 {cubic:.2e}, β2 = 1 {coarse:.2e}");
+        eprintln!(
+            "at 16 points: slope error β2 = 0 {cubic:.2e}, β2 = 1 {coarse:.2e}; curvature \
+             error β2 = 1 {coarse_curvature:.2} (16 points), {fine_curvature:.2} (32)"
+        );
         // First order: halving h halves the error (to 10 %).
         assert!((coarse / fine - 2.0).abs() < 0.2, "{coarse} / {fine}");
         assert!(coarse > 10.0 * cubic);
+        // The curvature's error does not shrink with h.
+        assert!(coarse_curvature > 0.25 && fine_curvature > 0.25);
+    }
+
+    /// Far outside the tile, or not finite, a lookup wraps or gives NaN; it never panics.
+    #[test]
+    fn lookups_far_away_wrap_and_non_finite_ones_do_not_panic() {
+        let f = |x: f64, y: f64| (TAU * (x + y) / 8.0).sin();
+        let grid = grid_of(f, 8, 1.0, 0.0);
+        let (near, _) = grid.sample(2.5, 3.25);
+        let (far, _) = grid.sample(2.5 + 8.0 * 1e6, 3.25 - 8.0 * 3e5);
+        assert!((near - far).abs() < 1e-6, "{near} vs {far}");
+        for x in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 1e300, -9.3e18] {
+            let jet = grid.sample_jet(x, 1.0);
+            assert!(
+                jet.height.is_nan() || jet.height.abs() < 2.0,
+                "{x}: {jet:?}"
+            );
+        }
     }
 
     #[test]
