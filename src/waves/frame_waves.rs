@@ -24,7 +24,11 @@ impl FrameWaves<'_> {
     /// The filtered slopes of each source at site plan `position` for `footprint_m`, with the
     /// Hessian of their sum.
     pub fn filtered_jet(&self, footprint_m: f64, position: DVec2) -> WaveSlopes {
-        if let Some(near) = self.grid_reading(footprint_m, position) {
+        if let Some(near) = self
+            .near_field
+            .as_ref()
+            .and_then(|grid| grid.filtered_jet(footprint_m, position, self.time_s))
+        {
             return near;
         }
         let swell = self
@@ -44,7 +48,11 @@ impl FrameWaves<'_> {
 
     /// As `filtered_jet`, without the Hessian where the direct sums need not form it.
     pub fn filtered_slopes(&self, footprint_m: f64, position: DVec2) -> WaveSlopes {
-        if let Some(near) = self.grid_reading(footprint_m, position) {
+        if let Some(near) = self
+            .near_field
+            .as_ref()
+            .and_then(|grid| grid.filtered_slopes(footprint_m, position, self.time_s))
+        {
             return near;
         }
         WaveSlopes {
@@ -54,12 +62,5 @@ impl FrameWaves<'_> {
             sea: self.wind.filtered_slope(footprint_m, position, self.time_s),
             hessian: SymmetricHessian::default(),
         }
-    }
-
-    /// The grid's reading, where the frame has a grid and the point lies in its region.
-    fn grid_reading(&self, footprint_m: f64, position: DVec2) -> Option<WaveSlopes> {
-        self.near_field
-            .as_ref()
-            .and_then(|grid| grid.filtered_jet(footprint_m, position, self.time_s))
     }
 }

@@ -404,6 +404,26 @@ impl NearFieldGrid {
         position: DVec2,
         time_s: f64,
     ) -> Option<WaveSlopes> {
+        self.read(footprint_m, position, time_s, true)
+    }
+
+    /// As `filtered_jet`, without the Hessian (the rest's sums then skip their curvature).
+    pub fn filtered_slopes(
+        &self,
+        footprint_m: f64,
+        position: DVec2,
+        time_s: f64,
+    ) -> Option<WaveSlopes> {
+        self.read(footprint_m, position, time_s, false)
+    }
+
+    fn read(
+        &self,
+        footprint_m: f64,
+        position: DVec2,
+        time_s: f64,
+        with_hessian: bool,
+    ) -> Option<WaveSlopes> {
         // NaN (a grazing ray) is not in the region either.
         if footprint_m.is_nan() || footprint_m > self.plan.max_footprint_m {
             return None;
@@ -415,24 +435,33 @@ impl NearFieldGrid {
         }
         let local = position - self.origin;
         let jet = self.grid.sample_jet(local.x, local.y);
-        let swell = self
-            .explicit_rest
-            .filtered_jet(footprint_m, position, time_s);
-        let sea = self.wind_rest.filtered_jet(footprint_m, position, time_s);
-        let mut swell_slope = swell.slope;
-        swell_slope.gradient += DVec2::from_array(jet.gradient);
-        swell_slope.variances.resolved += self.baked_explicit_variance;
-        let mut sea_slope = sea.slope;
-        sea_slope.variances.resolved += self.baked_wind_variance;
-        let [xx, xy, yy] = jet.hessian;
-        Some(WaveSlopes {
-            swell: swell_slope,
-            sea: sea_slope,
-            hessian: SymmetricHessian {
+        let (mut swell, mut sea, hessian) = if with_hessian {
+            let swell = self
+                .explicit_rest
+                .filtered_jet(footprint_m, position, time_s);
+            let sea = self.wind_rest.filtered_jet(footprint_m, position, time_s);
+            let [xx, xy, yy] = jet.hessian;
+            let hessian = SymmetricHessian {
                 xx: xx + swell.hessian.xx + sea.hessian.xx,
                 xy: xy + swell.hessian.xy + sea.hessian.xy,
                 yy: yy + swell.hessian.yy + sea.hessian.yy,
-            },
+            };
+            (swell.slope, sea.slope, hessian)
+        } else {
+            (
+                self.explicit_rest
+                    .filtered_slope(footprint_m, position, time_s),
+                self.wind_rest.filtered_slope(footprint_m, position, time_s),
+                SymmetricHessian::default(),
+            )
+        };
+        swell.gradient += DVec2::from_array(jet.gradient);
+        swell.variances.resolved += self.baked_explicit_variance;
+        sea.variances.resolved += self.baked_wind_variance;
+        Some(WaveSlopes {
+            swell,
+            sea,
+            hessian,
         })
     }
 }
@@ -609,6 +638,9 @@ mod tests {
             let p = plan.region_min + (plan.region_max - plan.region_min) * DVec2::new(t, s);
             let footprint = plan.max_footprint_m * (k % 7) as f64 / 6.0;
             let near = grid.filtered_jet(footprint, p, time_s).expect("inside");
+            // The slope-only reading gives the same slopes and variances.
+            let slopes = grid.filtered_slopes(footprint, p, time_s).expect("inside");
+            assert_eq!((slopes.swell, slopes.sea), (near.swell, near.sea));
             let (swell, sea) = (
                 explicit.filtered_jet(footprint, p, time_s),
                 wind.filtered_jet(footprint, p, time_s),
