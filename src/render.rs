@@ -111,6 +111,10 @@ pub struct PreparedScene {
     /// Whether a frame may bake its near field's long waves into a height grid
     /// (`waves::near_field`; true unless `render --wave-grid off`).
     pub near_field_grid: bool,
+    /// Whether wavy water reflects the sky through the glint lobe of its unresolved slopes
+    /// (the default), or along each sample's bumped normal's mirror direction
+    /// (`render --sky-reflection mirror`, as before the lobe; docs/waves.md §6).
+    pub sky_through_lobe: bool,
     /// The water pixels by footprint that every frame plans its grid from; None: each
     /// frame's first pass. A differential montage sets the site's census (`water_census`
     /// of the scene without the proposed meshes) on both of its renders, so that both bake
@@ -161,6 +165,8 @@ impl PreparedScene {
     pub fn sun_on_water(&self) -> SunOnWater {
         if self.waves.is_empty() && self.wind_slope_variance.is_none() {
             SunOnWater::Mirror
+        } else if self.sky_through_lobe {
+            SunOnWater::Lobe
         } else {
             SunOnWater::Glint
         }
@@ -316,6 +322,7 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         bottom_albedo_map,
         explicit_wave_count: scene.waves.len(),
         near_field_grid: true,
+        sky_through_lobe: true,
         wave_census: None,
         waves,
         wave_depth_m,
@@ -593,8 +600,11 @@ pub fn render_passes(
     let mut radiance = vec![[0.0f32; 3]; width as usize * height as usize];
     // With several samples per pixel, the waves are summed once per pixel, where the first
     // pass sees water, and extrapolated to the pixel's samples (`shade::wave_jets`).
-    let use_jets = offsets.len() > 1 && prepared.sun_on_water() == SunOnWater::Glint;
+    let use_jets = offsets.len() > 1 && prepared.sun_on_water() != SunOnWater::Mirror;
     let mut wave_jets = None;
+    // Likewise the sky's reflection through the glint lobe, at each jet's centre, where the
+    // frame takes it (`shade::sky_lobes`).
+    let mut sky_lobes = None;
     // The frame's waves (and its near-field grid) are set up from the first pass.
     let mut waves = None;
     let mut mirror = prepared
@@ -606,7 +616,15 @@ pub fn render_passes(
         scan_convert(prepared, offset, &mut target, progress);
         let waves = waves.get_or_insert_with(|| frame_waves(prepared, settings, &target.gbuffer));
         if use_jets && wave_jets.is_none() {
-            wave_jets = Some(self::wave_jets(prepared, waves, &target.gbuffer));
+            let jets = self::wave_jets(prepared, waves, &target.gbuffer);
+            if prepared.sun_on_water() == SunOnWater::Lobe {
+                sky_lobes = shade::PixelSkyLobes::compute(
+                    &jets,
+                    &prepared.lighting,
+                    prepared.level_render as f64,
+                );
+            }
+            wave_jets = Some(jets);
         }
         resolve_water(prepared, waves, wave_jets.as_ref(), &mut target);
         // The mirrored view, only where the pass sees water.
@@ -655,6 +673,7 @@ pub fn render_passes(
                 shadows: shadows.as_ref(),
                 reflection: view.as_ref(),
             },
+            sky_lobes.as_ref(),
             1.0,
             &mut radiance,
         );

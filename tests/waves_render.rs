@@ -350,8 +350,9 @@ fn the_near_field_grid_gives_the_direct_sums_normals() {
     // Whole frames at 4 spp, where the grid also gives the pixels' jets their Hessian. The
     // frames agree to a few millionths in the mean. A few samples differ wholly: those whose
     // reflected ray meets the edge of the mirrored shore, where a normal change of 3·10⁻⁶
-    // turns the lookup from the shore to the sky (measured: 154 of 1.56 M channel values
-    // more than 1 % apart, relative L1 difference 5.0·10⁻⁶).
+    // turns the lookup from the shore to the sky (measured: 155 of 1.56 M channel values
+    // more than 1 % apart, relative L1 difference 2.8·10⁻⁶; with the sky mirrored instead
+    // of through the lobe, 154 and 5.0·10⁻⁶).
     let settings = RenderSettings {
         samples_per_pixel: 4,
         ..settings
@@ -410,4 +411,124 @@ fn a_frame_with_the_near_field_grid_is_the_same_on_one_two_and_eight_threads() {
     let one = with_threads(1);
     assert_eq!(one, with_threads(2));
     assert_eq!(one, with_threads(8));
+}
+
+#[test]
+fn per_pixel_sky_lobes_give_the_per_sample_lobes_to_within_a_bound() {
+    // The sky through the glint lobe, taken once per pixel at its jet's centre
+    // (shade::sky_lobes), against each sample's own lobe, over the lake's wind sea at
+    // 960 × 540 and 4 samples per pixel, the passes made as `render` makes them (jets from
+    // the first pass) and each shaded both ways. One sample's lobe differs from its pixel's
+    // to first order in its offset (the resolved normal moves by H·δ); over the pixel's
+    // point-symmetric offsets that cancels to second order. Measured: one pass's samples
+    // differ by 3.1 % (relative L1) and up to 28 %; the pixels' means by 1.1·10⁻³ and up
+    // to 9.4 % (in a pixel all of whose samples see water). The bounds on the means,
+    // 5·10⁻³ and 15 %, leave room for other platforms.
+    use aquatint::raster::gbuffer::SurfaceKind;
+    use aquatint::raster::{RasterTarget, sample_offsets};
+    use aquatint::render::{frame_waves, gbuffer_pass, wave_jets};
+    use aquatint::shade::wave_normals::bump_water_normals;
+    use aquatint::shade::{MeshLight, PixelSkyLobes, SunOnWater, shade_into_with};
+    let (scene, settings) = lake_wind_at_960x540(4, 0.0);
+    let prepared = prepare(&scene, &settings).unwrap();
+    assert_eq!(prepared.sun_on_water(), SunOnWater::Lobe);
+    let pixels = (settings.width * settings.height) as usize;
+    let (mut per_pixel, mut per_sample) = (vec![[0.0f32; 3]; pixels], vec![[0.0f32; 3]; pixels]);
+    let mut water = vec![0u8; pixels];
+    let mut first = None;
+    for offset in sample_offsets(4) {
+        let mut target = RasterTarget::new(settings.width, settings.height);
+        gbuffer_pass(&prepared, &settings, offset, &mut target, &|| {});
+        let waves = frame_waves(&prepared, &settings, &target.gbuffer);
+        let (jets, lobes) = first.get_or_insert_with(|| {
+            let jets = wave_jets(&prepared, &waves, &target.gbuffer);
+            let lobes =
+                PixelSkyLobes::compute(&jets, &prepared.lighting, prepared.level_render as f64)
+                    .expect("RGB lighting keeps the pixels' lobes");
+            (jets, lobes)
+        });
+        bump_water_normals(
+            &mut target.gbuffer,
+            &prepared.camera,
+            &waves,
+            prepared.wind_slope_variance,
+            Some(jets),
+        );
+        for (into, lobes) in [(&mut per_pixel, Some(&*lobes)), (&mut per_sample, None)] {
+            shade_into_with(
+                &target.gbuffer,
+                &prepared.camera,
+                offset,
+                &prepared.lighting,
+                SunOnWater::Lobe,
+                &MeshLight::NONE,
+                lobes,
+                0.25,
+                into,
+            );
+        }
+        for (w, g) in water.iter_mut().zip(&target.gbuffer.samples) {
+            *w += (g.kind == SurfaceKind::Water) as u8;
+        }
+    }
+    let (mut difference, mut total, mut count) = (0.0f64, 0.0f64, 0usize);
+    let (mut worst, mut worst_inside) = (0.0f64, 0.0f64);
+    for ((a, b), &w) in per_pixel
+        .iter()
+        .zip(&per_sample)
+        .zip(&water)
+        .filter(|(_, w)| **w > 0)
+    {
+        let (la, lb) = (a.iter().sum::<f32>() as f64, b.iter().sum::<f32>() as f64);
+        difference += (la - lb).abs();
+        total += lb;
+        let error = (la / lb - 1.0).abs();
+        worst = worst.max(error);
+        if w == 4 {
+            worst_inside = worst_inside.max(error);
+        }
+        count += 1;
+    }
+    let relative = difference / total;
+    eprintln!(
+        "per-pixel against per-sample lobes: relative L1 {relative:.2e}, worst {worst:.4} \
+         ({worst_inside:.4} where every sample is water)"
+    );
+    assert!(count > 100_000, "{count} water pixels");
+    assert!(relative > 0.0 && relative < 5e-3, "relative L1 {relative}");
+    assert!(worst < 0.15, "worst {worst}");
+}
+
+#[test]
+fn the_sky_through_the_lobe_darkens_the_far_water_and_keeps_the_near() {
+    // The lake's breeze with the sky mirrored about each sample's normal and through the
+    // lobe of its unresolved slopes. Far off, the mirror sees the bright horizon with
+    // Fresnel's grazing reflectance; the lobe's visible facets are tilted toward the camera
+    // (lower Fresnel) and reflect higher, darker sky, and what the others reflect is masked
+    // (sky::rough_reflection: 1.5–2 × less at 1.5–4° elevation for this σ²). Near the
+    // camera, where the reflectance is small anyway, the two agree more closely.
+    let (scene, mut settings) = lake_wind_at_960x540(1, 0.0);
+    (settings.width, settings.height) = (320, 180);
+    let mut prepared = prepare(&scene, &settings).unwrap();
+    assert!(prepared.sky_through_lobe, "the lobe is the default");
+    let lobe = render(&prepared, &settings, &|| {});
+    prepared.sky_through_lobe = false;
+    let mirror = render(&prepared, &settings, &|| {});
+    let mean = |image: &HdrImage, rows: std::ops::Range<u32>, columns: std::ops::Range<u32>| {
+        let mut sum = 0.0;
+        for y in rows.clone() {
+            for x in columns.clone() {
+                let pixel = image.pixels[(y * image.width + x) as usize];
+                sum += pixel.iter().map(|&c| c as f64).sum::<f64>();
+            }
+        }
+        sum / (rows.len() * columns.len()) as f64
+    };
+    // Water below the far shore's reflection, and water near the camera left of the beach.
+    let (far, near) = ((100..110, 0..100), (160..175, 0..50));
+    let far_ratio = mean(&lobe, far.0.clone(), far.1.clone()) / mean(&mirror, far.0, far.1);
+    let near_ratio = mean(&lobe, near.0.clone(), near.1.clone()) / mean(&mirror, near.0, near.1);
+    eprintln!("lobe / mirror: far water {far_ratio:.3}, near water {near_ratio:.3}");
+    assert!(far_ratio < 0.9, "far water {far_ratio}");
+    assert!(far_ratio < near_ratio, "far {far_ratio}, near {near_ratio}");
 }

@@ -142,17 +142,25 @@ fn waves(c: &mut Criterion) {
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(30));
-    for (label, name, grid) in [
-        ("still water", "lake.toml", true),
-        ("16 wind components", "lake-wind.toml", true),
+    for (label, name, grid, sky_through_lobe) in [
+        ("still water", "lake.toml", true, true),
+        ("16 wind components", "lake-wind.toml", true, true),
+        (
+            "16 wind components, sky mirrored",
+            "lake-wind.toml",
+            true,
+            false,
+        ),
         (
             "16 wind components, no near-field grid",
             "lake-wind.toml",
             false,
+            true,
         ),
     ] {
         let mut prepared = prepare(&scene_named(name), &settings).unwrap();
         prepared.near_field_grid = grid;
+        prepared.sky_through_lobe = sky_through_lobe;
         group.bench_function(format!("frame, 4 samples per pixel, {label}"), |b| {
             b.iter(|| render(&prepared, &settings, &|| {}))
         });

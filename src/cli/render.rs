@@ -72,6 +72,18 @@ pub struct RenderArgs {
     /// frame (auto: where that saves work; docs/waves.md §7), or always summed (off).
     #[arg(long, value_enum, value_name = "MODE", default_value = "auto")]
     wave_grid: WaveGrid,
+    /// How wavy water reflects the sky: through the glint lobe of the slopes the pixel does
+    /// not resolve, as the sun is (lobe), or along the mirror direction of each sample's
+    /// bumped normal (mirror: brighter far water, off by up to 3.6 × at grazing views;
+    /// docs/waves.md §6).
+    #[arg(long, value_enum, value_name = "MODE", default_value = "lobe")]
+    sky_reflection: SkyReflection,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum SkyReflection {
+    Mirror,
+    Lobe,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -175,6 +187,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
 
     let mut prepared = pool.install(|| prepare(&scene, &settings))?;
     prepared.near_field_grid = args.wave_grid == WaveGrid::Auto;
+    prepared.sky_through_lobe = args.sky_reflection == SkyReflection::Lobe;
     // Differential water needs the site as it is: the same scene without the proposed meshes.
     let mut baseline = match scene.photo.as_ref().map(|p| p.water_mode) {
         Some(WaterMode::Differential) => {
@@ -185,6 +198,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     // Both renders of differential water bake the same near-field grid: the site's.
     if let Some(site) = &mut baseline {
         site.near_field_grid = prepared.near_field_grid;
+        site.sky_through_lobe = prepared.sky_through_lobe;
         if site.near_field_grid {
             let census = pool.install(|| water_census(site, &settings));
             site.wave_census = Some(census.clone());

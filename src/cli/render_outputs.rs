@@ -145,6 +145,7 @@ pub fn render_and_write_frame(
         "water_model": format!("{:?}", scene.water.model),
         "sky_light": format!("{:?}", scene.water.sky_light),
         "wave_grid": if prepared.near_field_grid { "auto" } else { "off" },
+        "sky_reflection": if prepared.sky_through_lobe { "lobe" } else { "mirror" },
         "format": if format.exr { "exr".to_owned() } else { format!("png{png_bits}") },
     });
     let mut inputs = Vec::new();

@@ -1,3 +1,4 @@
 //! Small numerical tools shared by the physics: quadrature rules.
 
+pub mod gauss_rule;
 pub mod quadrature;

@@ -4,6 +4,7 @@
 pub mod bottom_hit;
 pub mod frame;
 pub mod reflection;
+pub mod sky_lobes;
 pub mod spectral;
 pub mod surface;
 pub mod water;
@@ -16,6 +17,7 @@ use crate::raster::SunShadows;
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
 pub use frame::FrameLighting;
 pub use reflection::MirrorView;
+pub use sky_lobes::PixelSkyLobes;
 pub use spectral::SpectralLighting;
 
 /// The share of a pixel's view that a bump-mapped facet takes, relative to the flat surface
@@ -48,6 +50,9 @@ pub enum SunOnWater {
     Mirror,
     /// Waves: the glint lobe of each sample's unresolved slopes widened by the sun's disk.
     Glint,
+    /// As `Glint`, and the sky's reflection blurred by the same lobe
+    /// (`sky::rough_reflection`; `render --sky-reflection lobe`).
+    Lobe,
 }
 
 /// A frame's lighting: RGB (the default) or spectral bands converted to RGB.
@@ -104,6 +109,21 @@ impl Lighting {
             Lighting::Spectral(s) => {
                 s.water_occluded(view, normal, depth_m, sun, bottom_albedo, occlusion)
             }
+        }
+    }
+
+    /// The pixel's reflection through the lobe of unresolved mean-square slope
+    /// `slope_variance`, for its samples to share: RGB lighting only (spectral band groups
+    /// each reflect their own sky, per sample); `None` for a mirror.
+    pub fn sky_through_lobe(
+        &self,
+        view: DVec3,
+        normal: DVec3,
+        slope_variance: f64,
+    ) -> Option<sky_lobes::SkyThroughLobe> {
+        match self {
+            Lighting::Rgb(f) => water::sky_through_lobe(f, view, normal, slope_variance),
+            Lighting::Spectral(_) => None,
         }
     }
 
@@ -173,7 +193,8 @@ use rayon::prelude::*;
 /// one RGB per pixel). Rows are shaded in parallel; each pixel is written by one thread.
 /// `sample_offset` is where in each pixel the G-buffer was sampled; sky samples need it to
 /// find their ray. `sun_on_water` is how water samples reflect the sun: a mirror for still
-/// water, the glint lobe of each sample's unresolved slope variance when there are waves.
+/// water, the glint lobe of each sample's unresolved slope variance when there are waves
+/// (and, with `Lobe`, the sky through that lobe too).
 pub fn shade_into(
     gbuffer: &GBuffer,
     camera: &PinholeCamera,
@@ -190,6 +211,7 @@ pub fn shade_into(
         lighting,
         sun_on_water,
         &MeshLight::NONE,
+        None,
         weight,
         accumulator,
     );
@@ -244,6 +266,7 @@ pub fn shade_into_with(
     lighting: &Lighting,
     sun_on_water: SunOnWater,
     meshes: &MeshLight,
+    sky_lobes: Option<&PixelSkyLobes>,
     weight: f32,
     accumulator: &mut [[f32; 3]],
 ) {
@@ -273,6 +296,10 @@ pub fn shade_into_with(
                             SunOnWater::Mirror => water::SunReflection::Mirror,
                             SunOnWater::Glint => water::SunReflection::Glint {
                                 slope_variance: g.slope_variance as f64,
+                            },
+                            SunOnWater::Lobe => water::SunReflection::Lobe {
+                                slope_variance: g.slope_variance as f64,
+                                known: sky_lobes.and_then(|l| l.get(y * width + x)),
                             },
                         };
                         let normal = g.normal.as_dvec3();

@@ -231,7 +231,8 @@ impl SpectralLighting {
         match occlusion.reflected_mesh {
             None => water,
             Some(mesh) => {
-                let weight = super::water::reflected_weight(&self.groups[0].frame, view, normal);
+                let weight =
+                    super::water::reflected_weight(&self.groups[0].frame, view, normal, sun);
                 water + mesh * weight
             }
         }

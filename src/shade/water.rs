@@ -3,11 +3,13 @@
 //! `paper` model).
 
 use super::frame::FrameLighting;
+use super::sky_lobes::SkyThroughLobe;
 use crate::optics::bottom_return::bottom_interreflection;
 use crate::optics::model::WaterModel;
 use crate::optics::multiple_scattering::{Factors, ViewCell};
 use crate::optics::{bottom, fresnel, paper, qss};
 use crate::radiometry::{Radiance, Rgb};
+use crate::sky::rough_reflection::{RoughReflection, rough_reflection};
 use glam::DVec3;
 
 /// The terms of eq. 10 for one view of the water, kept apart for reports.
@@ -48,6 +50,14 @@ pub enum SunReflection {
     /// ([`sun_disk_slope_variance`]), so a lobe narrower than the disk still carries the
     /// disk's energy and no sample can miss the sun between pixels.
     Glint { slope_variance: f64 },
+    /// As `Glint`, and the sky (or a mesh seen in the reflection) reflected through the same
+    /// lobe, without the sun's disk (`sky::rough_reflection`); the light from inside the
+    /// water leaves through the facets the camera sees. `known`: the pixel's lobe, taken once
+    /// at its centre (`shade::sky_lobes`); without it the sample evaluates its own.
+    Lobe {
+        slope_variance: f64,
+        known: Option<SkyThroughLobe>,
+    },
 }
 
 /// The slope variance that spreads a mirror's reflection of the sun over the sun's disk, at
@@ -164,16 +174,85 @@ pub fn water_terms_occluded(
     }
 }
 
-/// The reflectance that weights the radiance reflected toward the camera (the sky's, or a
-/// mesh's): Fresnel's for the corrected models, the printed eq. 11 for `paper`.
-pub fn reflected_weight(frame: &FrameLighting, view: DVec3, normal: DVec3) -> f64 {
+/// The reflectance that weights the radiance of a mesh reflected toward the camera: the
+/// glint lobe's albedo with `Lobe`, else Fresnel's for the corrected models, the
+/// printed eq. 11 for `paper`.
+pub fn reflected_weight(
+    frame: &FrameLighting,
+    view: DVec3,
+    normal: DVec3,
+    sun: SunReflection,
+) -> f64 {
     let n = frame.water.refractive_index();
     let cos_incident = (-view.dot(normal)).clamp(0.0, 1.0);
     match frame.model {
-        WaterModel::Qss | WaterModel::QssMultipleScattering => {
-            fresnel::reflectance(cos_incident, n)
-        }
+        WaterModel::Qss | WaterModel::QssMultipleScattering => match sun {
+            SunReflection::Lobe { slope_variance, .. }
+                if slope_variance > MIRROR_SLOPE_VARIANCE =>
+            {
+                surface_reflection(frame, view, normal, sun).albedo
+            }
+            _ => fresnel::reflectance(cos_incident, n),
+        },
         WaterModel::Paper => paper::eq11_reflectance(cos_incident.acos(), n),
+    }
+}
+
+/// Below this unresolved mean-square slope the surface is a mirror: the lobe's reflection
+/// differs from the mirror's by less than 10⁻⁴ (`sky::rough_reflection` tests).
+pub const MIRROR_SLOPE_VARIANCE: f64 = 1e-10;
+
+/// The reflection through the lobe of unresolved mean-square slope `slope_variance`, for a
+/// pixel's samples to share (`shade::sky_lobes`); `None` for a mirror.
+pub fn sky_through_lobe(
+    frame: &FrameLighting,
+    view: DVec3,
+    normal: DVec3,
+    slope_variance: f64,
+) -> Option<SkyThroughLobe> {
+    (slope_variance > MIRROR_SLOPE_VARIANCE).then(|| {
+        let n = frame.water.refractive_index();
+        let lobe = rough_reflection(&frame.sky, view, normal, slope_variance, n);
+        SkyThroughLobe {
+            sky: lobe.sky.rgb().to_f32(),
+            albedo: lobe.albedo as f32,
+            facet_reflectance: lobe.facet_reflectance as f32,
+        }
+    })
+}
+
+/// How the surface point reflects the sky for the corrected models: along the mirror
+/// direction with Fresnel's reflectance, or, with unresolved slopes and `Lobe`, through the
+/// glint lobe (`sky::rough_reflection`: the sky blurred by the lobe, its albedo for a mesh
+/// standing in for the sky, and the mean Fresnel reflectance of the facets seen, whose
+/// complement lets the light from inside the water out).
+fn surface_reflection(
+    frame: &FrameLighting,
+    view: DVec3,
+    normal: DVec3,
+    sun: SunReflection,
+) -> RoughReflection {
+    let n = frame.water.refractive_index();
+    match sun {
+        SunReflection::Lobe {
+            known: Some(lobe), ..
+        } => RoughReflection {
+            sky: Radiance(Rgb(lobe.sky.map(f64::from))),
+            albedo: lobe.albedo as f64,
+            facet_reflectance: lobe.facet_reflectance as f64,
+        },
+        SunReflection::Lobe { slope_variance, .. } if slope_variance > MIRROR_SLOPE_VARIANCE => {
+            rough_reflection(&frame.sky, view, normal, slope_variance, n)
+        }
+        _ => {
+            let reflectance = fresnel::reflectance((-view.dot(normal)).clamp(0.0, 1.0), n);
+            let mirror = view - normal * (2.0 * view.dot(normal));
+            RoughReflection {
+                sky: frame.sky.radiance(mirror) * reflectance,
+                albedo: reflectance,
+                facet_reflectance: reflectance,
+            }
+        }
     }
 }
 
@@ -231,21 +310,22 @@ fn corrected_terms(
     let n = frame.water.refractive_index();
     let albedo = bottom_albedo.unwrap_or(frame.bottom_albedo);
     let sun_visibility = occlusion.sun_visibility;
-    let cos_incident = (-view.dot(normal)).clamp(0.0, 1.0);
 
     // I_r, eq. 12 corrected (E5): Fresnel-weighted sky radiance along the mirror direction,
     // plus the sun as a disk of radiance E⊥/Ω instead of δ(θi)·I0 — or, on a rough surface,
-    // the glint lobe.
+    // the sky and the sun through the glint lobe.
     let mirror = view - normal * (2.0 * view.dot(normal));
-    let reflectance = fresnel::reflectance(cos_incident, n);
-    let reflected = occlusion
-        .reflected_mesh
-        .unwrap_or_else(|| frame.sky.radiance(mirror));
+    let surface = surface_reflection(frame, view, normal, sun);
+    let reflectance = surface.facet_reflectance;
     let mut terms = WaterTerms {
-        reflected_sky: reflected * reflectance,
+        reflected_sky: match occlusion.reflected_mesh {
+            Some(mesh) => mesh * surface.albedo,
+            None => surface.sky,
+        },
         reflected_sun: match sun {
             SunReflection::Mirror => frame.sun.disk_radiance(mirror) * reflectance,
-            SunReflection::Glint { slope_variance } => {
+            SunReflection::Glint { slope_variance }
+            | SunReflection::Lobe { slope_variance, .. } => {
                 glint_radiance(frame, view, normal, slope_variance)
             }
         } * sun_visibility,

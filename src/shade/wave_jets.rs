@@ -16,11 +16,11 @@
 //! per sample; at 4 samples per pixel the waves' share of the frame falls to about a third
 //! (docs/performance.md).
 
-use super::wave_normals::{footprint_m, unresolved_slope_variance};
+use super::wave_normals::{bumped_normal, footprint_m, unresolved_slope_variance};
 use crate::camera::PinholeCamera;
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
 use crate::waves::frame_waves::FrameWaves;
-use glam::{DVec2, Vec2};
+use glam::{DVec2, DVec3, Vec2, Vec3};
 use rayon::prelude::*;
 
 /// One pixel's expansion point and the filtered slope's value and gradient there.
@@ -34,6 +34,8 @@ struct WaveJet {
     hessian: [f32; 3],
     /// The slope variance of what the pixel does not resolve, for the glint lobe.
     slope_variance: f32,
+    /// The bumped normal at `centre` (as the samples' normals are made from their slopes).
+    normal: Vec3,
     /// False where the centre ray does not reach the water (sky, horizon): those pixels'
     /// samples sum the components themselves.
     valid: bool,
@@ -96,11 +98,29 @@ impl PixelWaveJets {
                             &slopes.sea,
                             wind_slope_variance,
                         ) as f32,
+                        normal: bumped_normal(slope, centre).as_vec3(),
                         valid: true,
                     };
                 }
             });
         PixelWaveJets { jets }
+    }
+
+    /// Pixel `index`'s expansion point (render coordinates, the camera at the origin), its
+    /// bumped normal there and its unresolved slope variance, or None where it has no jet.
+    pub fn centre(&self, index: usize, level_render: f64) -> Option<(DVec3, DVec3, f64)> {
+        let jet = self.jets.get(index).filter(|j| j.valid)?;
+        let point = DVec3::new(jet.centre.x as f64, jet.centre.y as f64, level_render);
+        Some((point, jet.normal.as_dvec3(), jet.slope_variance as f64))
+    }
+
+    /// The number of pixels, with a jet or not.
+    pub fn len(&self) -> usize {
+        self.jets.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.jets.is_empty()
     }
 
     /// The slope at the water sample `index` (its pixel, row-major) at render-frame plan

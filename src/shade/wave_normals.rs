@@ -104,7 +104,7 @@ pub fn unresolved_slope_variance(
 
 /// The unit normal of the water tilted by `slope`, seen from the camera at the origin from
 /// the sample at `position`.
-fn bumped_normal(slope: DVec2, position: DVec3) -> DVec3 {
+pub fn bumped_normal(slope: DVec2, position: DVec3) -> DVec3 {
     let normal = DVec3::new(-slope.x, -slope.y, 1.0).normalize();
     // A resolved facet turned away from the camera cannot be seen from it (the wave in
     // front hides it): keep the normal just facing the camera, tilted no further.

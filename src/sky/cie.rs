@@ -127,28 +127,35 @@ impl CieDistribution {
     /// `cos_gamma` must be cos(`gamma`); both are passed because each form needs one.
     #[inline]
     pub fn unnormalised(&self, cos_theta: f64, gamma: f64, cos_gamma: f64) -> f64 {
+        self.indicatrix(gamma, cos_gamma) * self.gradation(cos_theta)
+    }
+
+    /// The gradation φ(θ): how the luminance varies with the zenith angle alone. Directions
+    /// below the horizon take the horizon's value.
+    #[inline]
+    pub fn gradation(&self, cos_theta: f64) -> f64 {
         let cos_theta = cos_theta.clamp(0.0, 1.0);
         match *self {
-            CieDistribution::Clear => {
-                let indicatrix = 0.91 + 10.0 * (-3.0 * gamma).exp() + 0.45 * cos_gamma * cos_gamma;
-                let gradation = if cos_theta > 0.0 {
-                    1.0 - (-0.32 / cos_theta).exp()
-                } else {
-                    1.0
-                };
-                indicatrix * gradation
-            }
+            CieDistribution::Clear if cos_theta > 0.0 => 1.0 - (-0.32 / cos_theta).exp(),
             CieDistribution::Overcast => (1.0 + 2.0 * cos_theta) / 3.0,
-            CieDistribution::General { a, b, c, d, e, .. } => {
-                let gradation = if cos_theta > 0.0 {
-                    1.0 + a * (b / cos_theta).exp()
-                } else {
-                    1.0
-                };
-                let indicatrix = 1.0
-                    + c * ((d * gamma).exp() - (d * FRAC_PI_2).exp())
-                    + e * cos_gamma * cos_gamma;
-                indicatrix * gradation
+            CieDistribution::General { a, b, .. } if cos_theta > 0.0 => {
+                1.0 + a * (b / cos_theta).exp()
+            }
+            CieDistribution::Clear | CieDistribution::General { .. } => 1.0,
+        }
+    }
+
+    /// The indicatrix f(γ): how the luminance varies with the angle γ from the sun alone.
+    /// `cos_gamma` must be cos(`gamma`).
+    #[inline]
+    pub fn indicatrix(&self, gamma: f64, cos_gamma: f64) -> f64 {
+        match *self {
+            CieDistribution::Clear => {
+                0.91 + 10.0 * (-3.0 * gamma).exp() + 0.45 * cos_gamma * cos_gamma
+            }
+            CieDistribution::Overcast => 1.0,
+            CieDistribution::General { c, d, e, .. } => {
+                1.0 + c * ((d * gamma).exp() - (d * FRAC_PI_2).exp()) + e * cos_gamma * cos_gamma
             }
         }
     }

@@ -71,14 +71,7 @@ impl GlintBrdf {
 
     /// Smith's masking of one direction of zenith cosine μ, for the Beckmann distribution.
     pub fn smith_masking(&self, mu: f64) -> f64 {
-        if mu <= 0.0 {
-            return 0.0;
-        }
-        if mu >= 1.0 {
-            return 1.0;
-        }
-        let a = mu / (self.slope_variance.sqrt() * (1.0 - mu * mu).sqrt());
-        2.0 / (1.0 + erf(a) + (-a * a).exp() / (a * PI.sqrt()))
+        smith_masking(mu, self.slope_variance)
     }
 
     /// f(ω_i, ω_o) in sr⁻¹, for unit directions pointing away from the surface (z up); zero
@@ -96,6 +89,20 @@ impl GlintBrdf {
             * self.smith_masking(mu_o)
             / (4.0 * mu_i * mu_o)
     }
+}
+
+/// Smith's masking G1 of one direction of zenith cosine μ over Beckmann facets of total
+/// mean-square slope `slope_variance` (> 0).
+#[inline]
+pub fn smith_masking(mu: f64, slope_variance: f64) -> f64 {
+    if mu <= 0.0 {
+        return 0.0;
+    }
+    if mu >= 1.0 {
+        return 1.0;
+    }
+    let a = mu / (slope_variance.sqrt() * (1.0 - mu * mu).sqrt());
+    2.0 / (1.0 + erf(a) + (-a * a).exp() / (a * PI.sqrt()))
 }
 
 /// The error function, Abramowitz & Stegun 7.1.26 (|error| ≤ 1.5·10⁻⁷), for Smith's G.

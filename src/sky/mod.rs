@@ -3,9 +3,10 @@
 pub mod cie;
 pub mod colour;
 pub mod glint;
+pub mod rough_reflection;
 pub mod sun;
 
-use crate::radiometry::{Irradiance, Radiance};
+use crate::radiometry::{Irradiance, Radiance, Rgb};
 use cie::CieDistribution;
 use colour::SkyColour;
 use glam::DVec3;
@@ -19,7 +20,20 @@ pub struct Sky {
     sun_direction: DVec3,
     /// L_z divided by the distribution's zenith value: radiance = this × unnormalised(θ, γ).
     scale: f64,
+    /// The radiance is the product of a function of the zenith angle and one of the angle
+    /// from the sun (the CIE forms are gradation × indicatrix), so both are tabulated: the
+    /// lookup is two linear interpolations instead of an acos and two exps, which matters
+    /// where the water reflects the sky through its glint lobe (eight lookups a pixel).
+    /// `by_zenith[k]`: scale × gradation × colour at cosθ = k/(N − 1).
+    by_zenith: Vec<Rgb>,
+    /// `by_sun[k]`: the indicatrix at u = √(1 − cosγ) = √2·k/(N − 1), a coordinate in which
+    /// the circumsolar peak e^(−3γ) is smooth (γ ≈ u near the sun).
+    by_sun: Vec<f64>,
 }
+
+/// Nodes of the sky's two tables: their linear interpolation is within 10⁻⁶ of the formulas
+/// (tested).
+const SKY_NODES: usize = 4097;
 
 impl Sky {
     pub fn from_zenith_luminance(
@@ -28,13 +42,30 @@ impl Sky {
         colour: SkyColour,
         sun_direction: DVec3,
     ) -> Sky {
+        let scale = zenith_luminance_cd_m2
+            / distribution.zenith_value(sun_direction.z.clamp(-1.0, 1.0).acos());
+        let last = (SKY_NODES - 1) as f64;
+        let by_zenith = (0..SKY_NODES)
+            .map(|k| {
+                let cos_theta = k as f64 / last;
+                colour.at(cos_theta) * (scale * distribution.gradation(cos_theta))
+            })
+            .collect();
+        let by_sun = (0..SKY_NODES)
+            .map(|k| {
+                let u = std::f64::consts::SQRT_2 * k as f64 / last;
+                let cos_gamma = (1.0 - u * u).clamp(-1.0, 1.0);
+                distribution.indicatrix(cos_gamma.acos(), cos_gamma)
+            })
+            .collect();
         Sky {
             distribution,
             zenith_luminance_cd_m2,
             colour,
             sun_direction,
-            scale: zenith_luminance_cd_m2
-                / distribution.zenith_value(sun_direction.z.clamp(-1.0, 1.0).acos()),
+            scale,
+            by_zenith,
+            by_sun,
         }
     }
 
@@ -63,6 +94,22 @@ impl Sky {
     /// below the horizon see the horizon's radiance.
     #[inline]
     pub fn radiance(&self, direction: DVec3) -> Radiance {
+        let last = (SKY_NODES - 1) as f64;
+        let lerp = |x: f64| {
+            let k = (x as usize).min(SKY_NODES - 2);
+            (k, x - k as f64)
+        };
+        let (k, f) = lerp(direction.z.clamp(0.0, 1.0) * last);
+        let by_zenith = self.by_zenith[k] * (1.0 - f) + self.by_zenith[k + 1] * f;
+        let cos_gamma = direction.dot(self.sun_direction).clamp(-1.0, 1.0);
+        let u = (1.0 - cos_gamma).sqrt() * std::f64::consts::FRAC_1_SQRT_2;
+        let (j, g) = lerp(u * last);
+        let by_sun = self.by_sun[j] * (1.0 - g) + self.by_sun[j + 1] * g;
+        Radiance(by_zenith * by_sun)
+    }
+
+    /// As [`Self::radiance`], by the formulas instead of the tables.
+    pub fn radiance_by_formula(&self, direction: DVec3) -> Radiance {
         let cos_gamma = direction.dot(self.sun_direction).clamp(-1.0, 1.0);
         let luminance = self.scale
             * self
@@ -83,6 +130,42 @@ impl Sky {
 mod tests {
     use super::*;
     use crate::numeric::quadrature::GaussLegendre;
+
+    /// The tables against the formulas, for every distribution, over a dense set of
+    /// directions including the sun's own and the horizon.
+    #[test]
+    fn the_tables_give_the_formulas() {
+        let sun = sun::direction_from_angles(0.9, 2.0);
+        let mut skies = vec![CieDistribution::Clear, CieDistribution::Overcast];
+        skies.extend((1..=15).map(|t| CieDistribution::general(t).unwrap()));
+        for distribution in skies {
+            let sky = Sky::from_zenith_luminance(
+                distribution,
+                5_000.0,
+                SkyColour::new(20_000.0, 8_000.0),
+                sun,
+            );
+            let mut worst: f64 = 0.0;
+            for i in 0..=400 {
+                let z = i as f64 / 400.0 * 1.2 - 0.2;
+                for j in 0..720 {
+                    let phi = j as f64 * std::f64::consts::TAU / 720.0;
+                    let r = (1.0 - (z * z).min(1.0)).sqrt();
+                    let d = DVec3::new(r * phi.cos(), r * phi.sin(), z).normalize();
+                    let (a, b) = (sky.radiance(d), sky.radiance_by_formula(d));
+                    for c in 0..3 {
+                        worst = worst.max((a.0.0[c] / b.0.0[c] - 1.0).abs());
+                    }
+                }
+            }
+            let at_sun =
+                (sky.radiance(sun).0.0[1] / sky.radiance_by_formula(sun).0.0[1] - 1.0).abs();
+            assert!(
+                worst < 1e-6 && at_sun < 1e-6,
+                "{distribution:?}: {worst}, at the sun {at_sun}"
+            );
+        }
+    }
 
     #[test]
     fn horizontal_illuminance_round_trips() {

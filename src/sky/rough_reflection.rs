@@ -1,0 +1,375 @@
+//! The sky reflected by the slopes a pixel does not resolve: the glint BRDF (`sky::glint`),
+//! which already reflects the sun, integrated against the sky's radiance, so that the sky's
+//! reflection is blurred by the same lobe (the geometry-to-BRDF hand-off of Bruneton et al.
+//! 2010, for the sky as for the sun).
+//!
+//! R = ∫ L(l) f(l, o) μ_l dl over the hemisphere about the shading normal n, o toward the
+//! camera. Written over the facets' slopes z = (z₁, z₂), Gaussian with variance σ²/2 per
+//! axis (Beckmann), with l the mirror of o about the facet normal m (dl = 4 (m·o) dω_m and
+//! D(m) (m·n) dω_m = p(z) d²z):
+//!
+//!   R = G1(o) ∫ p(z) a⁺(z) F(m·o) G1(l) L(l) d²z,   a(z) = (m·o)/((m·n) μ_o) = 1 − z₁ tan θ_o,
+//!
+//! with z₁ along the view's direction in the tangent plane: a is the facet's share of the
+//! camera's view, and ∫ p a⁺ = 1/G1(o) (Smith's projected-area identity, tested in
+//! `sky::glint`). So R is the mean, over the facets the camera sees, of F G1(l) L(l).
+//! That mean is taken by a Gauss rule along the plane of incidence for the weight
+//! p(z₁) a⁺(z₁) G1(l), and by Gauss–Hermite across it. Both of the weight's kinks, where the
+//! facets turn away from the camera and (at half that tilt) where their reflected ray turns
+//! below the surface, are then the rule's end points, not points inside it. The rule along
+//! depends on s tan θ_o and s, s = σ/√2, and is tabulated once per process.
+
+use super::Sky;
+use super::glint::smith_masking;
+use crate::numeric::gauss_rule::gauss_rule;
+use crate::numeric::quadrature::GaussLegendre;
+use crate::optics::fresnel;
+use crate::radiometry::Radiance;
+use glam::DVec3;
+use rayon::prelude::*;
+use std::sync::OnceLock;
+
+/// Nodes along the plane of incidence.
+pub const NODES_ALONG: usize = 4;
+/// Gauss–Hermite nodes across it, for the unit normal density: ±1, each of weight ½.
+const ACROSS: [(f64, f64); 2] = [(-1.0, 0.5), (1.0, 0.5)];
+/// Steps of the tabulated rules over r = q/(1 + q), q = s tan θ_o, from 0 (seen from
+/// straight above: the plain Gaussian) to 1 (grazing: only facets tilted toward the camera).
+const TILT_STEPS: usize = 64;
+/// Steps over the per-axis slope deviation s, from 0 to [`MAX_SLOPE_DEVIATION`] (beyond it
+/// the last row's rule is used with the sample's own s).
+const DEVIATION_STEPS: usize = 8;
+/// s = σ/√2 for σ² = 0.245, rougher than Cox–Munk's fit at 40 m/s wind.
+pub const MAX_SLOPE_DEVIATION: f64 = 0.35;
+/// The first row's s (the rules at s → 0 have a limit, but θ = atan(q/s) needs an s).
+const MIN_SLOPE_DEVIATION: f64 = 1e-3;
+
+/// What a rough surface reflects toward the camera, per unit of incident radiance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RoughReflection {
+    /// The sky's radiance reflected toward the camera, ∫ L f μ_l dl.
+    pub sky: Radiance,
+    /// The same for a unit radiance from every direction (the lobe's directional albedo):
+    /// what a mesh seen in the reflection, standing in for the sky, is weighted by.
+    pub albedo: f64,
+    /// The mean Fresnel reflectance of the facets whose reflection is not masked; the rest
+    /// of the camera's ray is transmitted, so the light from inside the water leaves with
+    /// 1 − this.
+    pub facet_reflectance: f64,
+}
+
+/// A rule along the plane of incidence: nodes in units of s, weights summing to 1, and the
+/// share of the visible facets' weight that the masking of the reflected ray leaves.
+#[derive(Clone, Copy, Debug, Default)]
+struct VisibleFacetRule {
+    nodes: [f64; NODES_ALONG],
+    weights: [f64; NODES_ALONG],
+    unmasked: f64,
+}
+
+impl VisibleFacetRule {
+    fn blend(a: &Self, b: &Self, f: f64) -> VisibleFacetRule {
+        VisibleFacetRule {
+            nodes: std::array::from_fn(|i| a.nodes[i] + (b.nodes[i] - a.nodes[i]) * f),
+            weights: std::array::from_fn(|i| a.weights[i] + (b.weights[i] - a.weights[i]) * f),
+            unmasked: a.unmasked + (b.unmasked - a.unmasked) * f,
+        }
+    }
+}
+
+/// The rules per (deviation step, tilt step), row-major by deviation.
+fn rules() -> &'static [VisibleFacetRule] {
+    static RULES: OnceLock<Vec<VisibleFacetRule>> = OnceLock::new();
+    RULES.get_or_init(|| {
+        // Built in parallel, each rule on its own: the same table on any thread count.
+        (0..(DEVIATION_STEPS + 1) * (TILT_STEPS + 1))
+            .into_par_iter()
+            .map(|k| {
+                let (j, i) = (k / (TILT_STEPS + 1), k % (TILT_STEPS + 1));
+                visible_facet_rule(i as f64 / TILT_STEPS as f64, deviation_at(j))
+            })
+            .collect()
+    })
+}
+
+fn deviation_at(step: usize) -> f64 {
+    (MAX_SLOPE_DEVIATION * step as f64 / DEVIATION_STEPS as f64).max(MIN_SLOPE_DEVIATION)
+}
+
+/// The rule for the weight φ(t)·((1 − r) − r t)⁺·G1(μ_l(t)) along the plane of incidence
+/// (φ the unit normal density, t = z₁/s): p(z₁)·a⁺ scaled by 1 − r so that r = 1 has a
+/// limit, times the masking of the ray the facet reflects, which falls to zero where that
+/// ray turns below the surface (at half the tilt where the facet turns from the camera):
+/// inside the visible facets, so it belongs in the weight, not in the integrand.
+fn visible_facet_rule(r: f64, s: f64) -> VisibleFacetRule {
+    let q = r / (1.0 - r).max(1e-300);
+    let tan_view = q / s;
+    let (sin_view, cos_view) = tan_view.atan().sin_cos();
+    let to_camera = DVec3::new(sin_view, 0.0, cos_view);
+    let variance = 2.0 * s * s;
+    // The weight ends where the reflected ray reaches the surface: the facet tilted away
+    // from the camera by half the view's elevation, before a⁺ ends at the whole elevation.
+    // Ending the measure there keeps the kink out of the panels.
+    let elevation = std::f64::consts::FRAC_PI_2 - tan_view.atan();
+    let hi = ((0.5 * elevation).tan() / s).min(10.0);
+    let lo = -10.0;
+    let line = GaussLegendre::new(8);
+    let points = |hi: f64| -> Vec<(f64, f64)> {
+        let panels = 40;
+        let width = (hi - lo) / panels as f64;
+        (0..panels)
+            .flat_map(|i| {
+                let a = lo + i as f64 * width;
+                line.mapped(a, a + width).collect::<Vec<_>>()
+            })
+            .collect()
+    };
+    let visible_weight = |t: f64| (-0.5 * t * t).exp() * ((1.0 - r) - r * t).max(0.0);
+    // All the facets the camera sees, up to where a⁺ ends.
+    let visible_end = if r > 0.0 {
+        ((1.0 - r) / r).min(10.0)
+    } else {
+        10.0
+    };
+    let visible: f64 = points(visible_end)
+        .into_iter()
+        .map(|(t, m)| m * visible_weight(t))
+        .sum();
+    let measure: Vec<(f64, f64)> = points(hi)
+        .into_iter()
+        .map(|(t, m)| {
+            let facet = DVec3::new(-s * t, 0.0, 1.0).normalize();
+            let reflected = facet * (2.0 * facet.dot(to_camera)) - to_camera;
+            (
+                t,
+                m * visible_weight(t) * smith_masking(reflected.z, variance),
+            )
+        })
+        .collect();
+    let unmasked: f64 = measure.iter().map(|p| p.1).sum::<f64>() / visible;
+    // The weight is positive on an interval of several units: a rule always exists.
+    let (nodes, weights) = gauss_rule(&measure, NODES_ALONG).expect("a positive weight");
+    VisibleFacetRule {
+        nodes: std::array::from_fn(|i| nodes[i]),
+        weights: std::array::from_fn(|i| weights[i]),
+        unmasked,
+    }
+}
+
+/// The rule for deviation `s` and view zenith tangent `tan_view`, bilinear in the table.
+fn rule_for(s: f64, tan_view: f64) -> VisibleFacetRule {
+    let q = s * tan_view;
+    let x = q / (1.0 + q) * TILT_STEPS as f64;
+    let i = (x as usize).min(TILT_STEPS - 1);
+    let fx = x - i as f64;
+    let y = (s / MAX_SLOPE_DEVIATION).min(1.0) * DEVIATION_STEPS as f64;
+    let j = (y as usize).min(DEVIATION_STEPS - 1);
+    let fy = y - j as f64;
+    let rules = rules();
+    let row = |j: usize| {
+        let base = j * (TILT_STEPS + 1) + i;
+        VisibleFacetRule::blend(&rules[base], &rules[base + 1], fx)
+    };
+    VisibleFacetRule::blend(&row(j), &row(j + 1), fy)
+}
+
+/// The reflection of `sky` by a surface of shading normal `normal` (unit) whose unresolved
+/// facets have total mean-square slope `slope_variance` (> 0), seen along `view` (unit,
+/// from the camera), for relative refractive index `eta`.
+pub fn rough_reflection(
+    sky: &Sky,
+    view: DVec3,
+    normal: DVec3,
+    slope_variance: f64,
+    eta: f64,
+) -> RoughReflection {
+    let to_camera = -view;
+    let mu = to_camera.dot(normal).clamp(1e-6, 1.0);
+    let in_plane = to_camera - normal * mu;
+    let along = if in_plane.length_squared() > 1e-18 {
+        in_plane.normalize()
+    } else {
+        normal.any_orthonormal_vector()
+    };
+    let across = normal.cross(along);
+    let s = (0.5 * slope_variance.max(0.0)).sqrt();
+    let rule = rule_for(s, (1.0 - mu * mu).sqrt() / mu);
+    let mut sky_sum = Radiance::ZERO;
+    let mut facet_reflectance = 0.0;
+    for (t, w) in rule.nodes.into_iter().zip(rule.weights) {
+        for (u, v) in ACROSS {
+            // The facet of slopes (s t, s u): normal ∝ n − z₁ e₁ − z₂ e₂.
+            let facet = (normal - along * (s * t) - across * (s * u)).normalize();
+            let cos_facet = facet.dot(to_camera).max(0.0);
+            let fresnel = fresnel::reflectance(cos_facet, eta) * (w * v);
+            let incoming = facet * (2.0 * cos_facet) - to_camera;
+            facet_reflectance += fresnel;
+            sky_sum += sky.radiance(incoming) * fresnel;
+        }
+    }
+    RoughReflection {
+        sky: sky_sum * rule.unmasked,
+        albedo: facet_reflectance * rule.unmasked,
+        facet_reflectance,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sky::cie::CieDistribution;
+    use crate::sky::colour::SkyColour;
+    use crate::sky::glint::GlintBrdf;
+    use crate::sky::sun;
+
+    const ETA: f64 = 1.333;
+
+    fn clear_sky() -> Sky {
+        Sky::from_horizontal_illuminance(
+            CieDistribution::Clear,
+            20_000.0,
+            SkyColour::new(20_000.0, 8_000.0),
+            sun::direction_from_angles(50f64.to_radians(), 225f64.to_radians()),
+        )
+    }
+
+    /// A tilted shading normal, as a resolved wave gives.
+    fn tilted(x: f64, y: f64) -> DVec3 {
+        DVec3::new(-x, -y, 1.0).normalize()
+    }
+
+    /// The view from the camera at elevation `elevation_deg` below the horizontal, toward
+    /// azimuth `azimuth_deg` (from +x toward +y).
+    fn view(elevation_deg: f64, azimuth_deg: f64) -> DVec3 {
+        let (e, a) = (elevation_deg.to_radians(), azimuth_deg.to_radians());
+        DVec3::new(e.cos() * a.cos(), e.cos() * a.sin(), -e.sin())
+    }
+
+    /// ∫ L(l) f(l, o) μ_l dl by the glint BRDF itself (`GlintBrdf::value`, D, Smith's G and
+    /// Fresnel), over a fine grid of half-vector slopes: l is o mirrored about h, dl =
+    /// 4 (h·o) (h·n)³ d²z. Returns the sky's reflection and the albedo (L = 1).
+    fn by_the_brdf(sky: &Sky, view: DVec3, normal: DVec3, variance: f64) -> (Radiance, f64) {
+        let brdf = GlintBrdf::new(variance, ETA).unwrap();
+        let tangent = normal.any_orthonormal_vector();
+        let bitangent = normal.cross(tangent);
+        let local = |d: DVec3| DVec3::new(d.dot(tangent), d.dot(bitangent), d.dot(normal));
+        let to_camera = -view;
+        let outgoing = local(to_camera);
+        let sigma = variance.sqrt();
+        let (steps, extent) = (700, 6.0 * sigma);
+        let dz = 2.0 * extent / steps as f64;
+        let (mut sky_sum, mut albedo) = (Radiance::ZERO, 0.0);
+        for i in 0..steps {
+            for j in 0..steps {
+                let zx = -extent + (i as f64 + 0.5) * dz;
+                let zy = -extent + (j as f64 + 0.5) * dz;
+                let h = (normal - tangent * zx - bitangent * zy).normalize();
+                let cos_oh = h.dot(to_camera);
+                if cos_oh <= 0.0 {
+                    continue;
+                }
+                let incoming = h * (2.0 * cos_oh) - to_camera;
+                let li = local(incoming);
+                if li.z <= 0.0 {
+                    continue;
+                }
+                let hz = h.dot(normal);
+                let weight =
+                    brdf.value(li, outgoing) * li.z * 4.0 * cos_oh * hz * hz * hz * dz * dz;
+                albedo += weight;
+                sky_sum += sky.radiance(incoming) * weight;
+            }
+        }
+        (sky_sum, albedo)
+    }
+
+    /// The rule's reflection of a CIE clear sky against the BRDF's own integral, from
+    /// straight down to grazing views, calm to rough, on flat and on tilted normals. The
+    /// bounds (6 %, 2.5 %) are the measured worst errors rounded up to the half percent:
+    /// sky 5.4 % (looking down toward the
+    /// sun's azimuth, where the circumsolar peak e^(−3γ) varies faster across the lobe than
+    /// 4 × 2 nodes follow), albedo 2.0 % (σ² = 0.06 at 30° elevation: the masking of the
+    /// reflected ray is taken in the plane of incidence only). Six nodes along, or three
+    /// across, change neither by more than 0.5 %. A mirror about the shading normal, as
+    /// before this rule, is off by up to 363 % on the same cases (the printed `mirror`).
+    #[test]
+    fn the_rule_reflects_the_sky_as_the_glint_brdf_does() {
+        let sky = clear_sky();
+        let (mut worst_sky, mut worst_albedo, mut worst_mirror): (f64, f64, f64) = (0.0, 0.0, 0.0);
+        for variance in [0.002, 0.01, 0.0286, 0.06] {
+            for elevation in [80.0, 30.0, 10.0, 4.0, 1.5] {
+                for azimuth in [45.0, 135.0, 225.0] {
+                    for normal in [DVec3::Z, tilted(0.1, -0.05)] {
+                        let v = view(elevation, azimuth);
+                        if (-v).dot(normal) <= 0.02 {
+                            continue;
+                        }
+                        let rule = rough_reflection(&sky, v, normal, variance, ETA);
+                        let (truth, albedo) = by_the_brdf(&sky, v, normal, variance);
+                        let mirror = v - normal * (2.0 * v.dot(normal));
+                        let mirrored = sky.radiance(mirror).0.luminance()
+                            * fresnel::reflectance(-v.dot(normal), ETA);
+                        let luminance = truth.0.luminance();
+                        let sky_error = (rule.sky.0.luminance() / luminance - 1.0).abs();
+                        let albedo_error = (rule.albedo / albedo - 1.0).abs();
+                        let mirror_error = (mirrored / luminance - 1.0).abs();
+                        worst_sky = worst_sky.max(sky_error);
+                        worst_albedo = worst_albedo.max(albedo_error);
+                        worst_mirror = worst_mirror.max(mirror_error);
+                        println!(
+                            "σ² {variance} elevation {elevation} azimuth {azimuth} n {normal:.2}: \
+                             sky {sky_error:.4} albedo {albedo_error:.4} mirror {mirror_error:.3}"
+                        );
+                        // Energy: what the facets reflect, less what masking loses, plus
+                        // what they transmit, is at most the incident.
+                        assert!(rule.albedo <= rule.facet_reflectance + 1e-12);
+                        assert!((0.0..=1.0).contains(&rule.facet_reflectance));
+                    }
+                }
+            }
+        }
+        println!("worst: sky {worst_sky:.4}, albedo {worst_albedo:.4}, mirror {worst_mirror:.3}");
+        assert!(worst_sky < 0.06, "{worst_sky}");
+        assert!(worst_albedo < 0.025, "{worst_albedo}");
+    }
+
+    /// As the lobe narrows, the reflection becomes the mirror's: Fresnel times the sky along
+    /// the mirror direction, nothing lost to masking away from grazing.
+    #[test]
+    fn a_narrow_lobe_is_a_mirror() {
+        let sky = clear_sky();
+        for (elevation, azimuth) in [(60.0, 30.0), (20.0, 200.0), (5.0, 100.0)] {
+            let v = view(elevation, azimuth);
+            let normal = tilted(0.03, 0.02);
+            let rule = rough_reflection(&sky, v, normal, 1e-10, ETA);
+            let mirror = v - normal * (2.0 * v.dot(normal));
+            let fresnel = fresnel::reflectance(-v.dot(normal), ETA);
+            let expected = sky.radiance(mirror) * fresnel;
+            for c in 0..3 {
+                assert!(
+                    (rule.sky.0.0[c] / expected.0.0[c] - 1.0).abs() < 1e-4,
+                    "{elevation}°"
+                );
+            }
+            assert!((rule.facet_reflectance / fresnel - 1.0).abs() < 1e-4);
+            assert!((rule.albedo / fresnel - 1.0).abs() < 1e-4);
+        }
+    }
+
+    /// Rougher water seen at a grazing angle reflects less: the facets the camera sees are
+    /// tilted toward it (lower Fresnel), and what the others reflect is masked.
+    #[test]
+    fn roughness_darkens_the_grazing_reflection() {
+        let sky = clear_sky();
+        let v = view(2.0, 60.0);
+        let mut previous = fresnel::reflectance(-v.z, ETA);
+        for variance in [0.005, 0.02, 0.05, 0.1] {
+            let albedo = rough_reflection(&sky, v, DVec3::Z, variance, ETA).albedo;
+            assert!(
+                albedo < previous,
+                "σ² {variance}: {albedo} after {previous}"
+            );
+            previous = albedo;
+        }
+    }
+}
