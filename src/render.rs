@@ -16,6 +16,7 @@ use crate::scene::{BathymetrySpec, BottomPath, Scene};
 use crate::shade::wave_jets::PixelWaveJets;
 use crate::shade::{self, FrameLighting, Lighting, SpectralLighting, SunOnWater};
 use crate::sky::glint::cox_munk_slope_variance;
+use crate::sky::rough_reflection::TESTED_SLOPE_VARIANCE;
 use crate::waves::filter_bank::FilterBank;
 use crate::waves::frame_waves::FrameWaves;
 use crate::waves::near_field::{COST_MODEL, FootprintCensus, NearFieldGrid, NearFieldPlan};
@@ -280,6 +281,17 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         if sea.spectrum.is_some() {
             wind_slope_variance =
                 cox_munk_slope_variance(wind_speed_at_height(wind.speed_m_s, 12.5)).ok();
+        }
+        if let Some(variance) = wind_slope_variance
+            && variance > TESTED_SLOPE_VARIANCE
+        {
+            warnings.push(format!(
+                "{}: [wind]: speed_m_s = {} gives Cox–Munk's mean-square slope {variance:.3}, \
+                 rougher than the {TESTED_SLOPE_VARIANCE} the glint lobe's sky reflection is \
+                 tested to (5 %; 17 % off at 0.2)",
+                scene.source.display(),
+                wind.speed_m_s
+            ));
         }
         warnings.extend(
             sea.warnings

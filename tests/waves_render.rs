@@ -350,7 +350,7 @@ fn the_near_field_grid_gives_the_direct_sums_normals() {
     // Whole frames at 4 spp, where the grid also gives the pixels' jets their Hessian. The
     // frames agree to a few millionths in the mean. A few samples differ wholly: those whose
     // reflected ray meets the edge of the mirrored shore, where a normal change of 3·10⁻⁶
-    // turns the lookup from the shore to the sky (measured: 155 of 1.56 M channel values
+    // turns the lookup from the shore to the sky (measured: 156 of 1.56 M channel values
     // more than 1 % apart, relative L1 difference 2.8·10⁻⁶; with the sky mirrored instead
     // of through the lobe, 154 and 5.0·10⁻⁶).
     let settings = RenderSettings {
@@ -494,7 +494,13 @@ fn per_pixel_sky_lobes_give_the_per_sample_lobes_to_within_a_bound() {
         "per-pixel against per-sample lobes: relative L1 {relative:.2e}, worst {worst:.4} \
          ({worst_inside:.4} where every sample is water)"
     );
+    let lobes = &first.as_ref().expect("a first pass").1;
     assert!(count > 100_000, "{count} water pixels");
+    assert!(
+        lobes.filled() > 100_000,
+        "{} pixels hold a lobe",
+        lobes.filled()
+    );
     assert!(relative > 0.0 && relative < 5e-3, "relative L1 {relative}");
     assert!(worst < 0.15, "worst {worst}");
 }
@@ -505,7 +511,7 @@ fn the_sky_through_the_lobe_darkens_the_far_water_and_keeps_the_near() {
     // lobe of its unresolved slopes. Far off, the mirror sees the bright horizon with
     // Fresnel's grazing reflectance; the lobe's visible facets are tilted toward the camera
     // (lower Fresnel) and reflect higher, darker sky, and what the others reflect is masked
-    // (sky::rough_reflection: 1.5–2 × less at 1.5–4° elevation for this σ²). Near the
+    // (sky::rough_reflection: 1.9–3.1 × less at 1.5–4° elevation for σ² = 0.0286). Near the
     // camera, where the reflectance is small anyway, the two agree more closely.
     let (scene, mut settings) = lake_wind_at_960x540(1, 0.0);
     (settings.width, settings.height) = (320, 180);

@@ -74,7 +74,7 @@ pub struct RenderArgs {
     wave_grid: WaveGrid,
     /// How wavy water reflects the sky: through the glint lobe of the slopes the pixel does
     /// not resolve, as the sun is (lobe), or along the mirror direction of each sample's
-    /// bumped normal (mirror: brighter far water, off by up to 3.6 × at grazing views;
+    /// bumped normal (mirror: brighter far water, up to 4.6 × too bright at grazing views;
     /// docs/waves.md §6).
     #[arg(long, value_enum, value_name = "MODE", default_value = "lobe")]
     sky_reflection: SkyReflection,

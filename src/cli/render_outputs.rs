@@ -145,7 +145,11 @@ pub fn render_and_write_frame(
         "water_model": format!("{:?}", scene.water.model),
         "sky_light": format!("{:?}", scene.water.sky_light),
         "wave_grid": if prepared.near_field_grid { "auto" } else { "off" },
-        "sky_reflection": if prepared.sky_through_lobe { "lobe" } else { "mirror" },
+        // What the water did: still water is a mirror whatever the setting.
+        "sky_reflection": match prepared.sun_on_water() {
+            aquatint::shade::SunOnWater::Lobe => "lobe",
+            _ => "mirror",
+        },
         "format": if format.exr { "exr".to_owned() } else { format!("png{png_bits}") },
     });
     let mut inputs = Vec::new();

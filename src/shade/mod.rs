@@ -51,7 +51,8 @@ pub enum SunOnWater {
     /// Waves: the glint lobe of each sample's unresolved slopes widened by the sun's disk.
     Glint,
     /// As `Glint`, and the sky's reflection blurred by the same lobe
-    /// (`sky::rough_reflection`; `render --sky-reflection lobe`).
+    /// (`sky::rough_reflection`; `render --sky-reflection lobe`, the default). The sky
+    /// rides on the sun's setting because one lobe serves both.
     Lobe,
 }
 
@@ -299,7 +300,7 @@ pub fn shade_into_with(
                             },
                             SunOnWater::Lobe => water::SunReflection::Lobe {
                                 slope_variance: g.slope_variance as f64,
-                                known: sky_lobes.and_then(|l| l.get(y * width + x)),
+                                pixel_lobe: sky_lobes.and_then(|l| l.get(y * width + x)),
                             },
                         };
                         let normal = g.normal.as_dvec3();

@@ -63,12 +63,8 @@ impl PixelSkyLobes {
         self.lobes.get(index).copied().flatten()
     }
 
-    /// How many pixels hold a lobe.
-    pub fn len(&self) -> usize {
+    /// How many pixels hold a lobe (of all the frame's pixels).
+    pub fn filled(&self) -> usize {
         self.lobes.iter().filter(|l| l.is_some()).count()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 }

@@ -52,11 +52,11 @@ pub enum SunReflection {
     Glint { slope_variance: f64 },
     /// As `Glint`, and the sky (or a mesh seen in the reflection) reflected through the same
     /// lobe, without the sun's disk (`sky::rough_reflection`); the light from inside the
-    /// water leaves through the facets the camera sees. `known`: the pixel's lobe, taken once
+    /// water leaves through the facets the camera sees. `pixel_lobe`: the pixel's lobe, taken once
     /// at its centre (`shade::sky_lobes`); without it the sample evaluates its own.
     Lobe {
         slope_variance: f64,
-        known: Option<SkyThroughLobe>,
+        pixel_lobe: Option<SkyThroughLobe>,
     },
 }
 
@@ -235,7 +235,8 @@ fn surface_reflection(
     let n = frame.water.refractive_index();
     match sun {
         SunReflection::Lobe {
-            known: Some(lobe), ..
+            pixel_lobe: Some(lobe),
+            ..
         } => RoughReflection {
             sky: Radiance(Rgb(lobe.sky.map(f64::from))),
             albedo: lobe.albedo as f64,

@@ -26,13 +26,17 @@ pub struct Sky {
     /// where the water reflects the sky through its glint lobe (eight lookups a pixel).
     /// `by_zenith[k]`: scale × gradation × colour at cosθ = k/(N − 1).
     by_zenith: Vec<Rgb>,
-    /// `by_sun[k]`: the indicatrix at u = √(1 − cosγ) = √2·k/(N − 1), a coordinate in which
-    /// the circumsolar peak e^(−3γ) is smooth (γ ≈ u near the sun).
-    by_sun: Vec<f64>,
+    /// `toward_sun[k]`: the indicatrix at u = √(1 − cosγ) = k/(N − 1), for cosγ ≥ 0: γ is
+    /// smooth in u (γ ≈ √2·u near the sun, where the circumsolar peak e^(−3γ) is steep),
+    /// not in cosγ.
+    toward_sun: Vec<f64>,
+    /// `away_from_sun[k]`: the same at v = √(1 + cosγ) = k/(N − 1), for cosγ < 0, the
+    /// coordinate in which γ is smooth near the anti-sun.
+    away_from_sun: Vec<f64>,
 }
 
-/// Nodes of the sky's two tables: their linear interpolation is within 10⁻⁶ of the formulas
-/// (tested).
+/// Nodes of the sky's tables: their linear interpolation is within 10⁻⁶ of the formulas over
+/// the whole sphere of directions (tested).
 const SKY_NODES: usize = 4097;
 
 impl Sky {
@@ -51,11 +55,20 @@ impl Sky {
                 colour.at(cos_theta) * (scale * distribution.gradation(cos_theta))
             })
             .collect();
-        let by_sun = (0..SKY_NODES)
+        let indicatrix = |cos_gamma: f64| {
+            let cos_gamma = cos_gamma.clamp(-1.0, 1.0);
+            distribution.indicatrix(cos_gamma.acos(), cos_gamma)
+        };
+        let toward_sun = (0..SKY_NODES)
             .map(|k| {
-                let u = std::f64::consts::SQRT_2 * k as f64 / last;
-                let cos_gamma = (1.0 - u * u).clamp(-1.0, 1.0);
-                distribution.indicatrix(cos_gamma.acos(), cos_gamma)
+                let u = k as f64 / last;
+                indicatrix(1.0 - u * u)
+            })
+            .collect();
+        let away_from_sun = (0..SKY_NODES)
+            .map(|k| {
+                let v = k as f64 / last;
+                indicatrix(v * v - 1.0)
             })
             .collect();
         Sky {
@@ -65,7 +78,8 @@ impl Sky {
             sun_direction,
             scale,
             by_zenith,
-            by_sun,
+            toward_sun,
+            away_from_sun,
         }
     }
 
@@ -102,10 +116,14 @@ impl Sky {
         let (k, f) = lerp(direction.z.clamp(0.0, 1.0) * last);
         let by_zenith = self.by_zenith[k] * (1.0 - f) + self.by_zenith[k + 1] * f;
         let cos_gamma = direction.dot(self.sun_direction).clamp(-1.0, 1.0);
-        let u = (1.0 - cos_gamma).sqrt() * std::f64::consts::FRAC_1_SQRT_2;
-        let (j, g) = lerp(u * last);
-        let by_sun = self.by_sun[j] * (1.0 - g) + self.by_sun[j + 1] * g;
-        Radiance(by_zenith * by_sun)
+        let (table, x) = if cos_gamma >= 0.0 {
+            (&self.toward_sun, (1.0 - cos_gamma).sqrt())
+        } else {
+            (&self.away_from_sun, (1.0 + cos_gamma).sqrt())
+        };
+        let (j, g) = lerp(x.min(1.0) * last);
+        let indicatrix = table[j] * (1.0 - g) + table[j + 1] * g;
+        Radiance(by_zenith * indicatrix)
     }
 
     /// As [`Self::radiance`], by the formulas instead of the tables.
@@ -131,39 +149,50 @@ mod tests {
     use super::*;
     use crate::numeric::quadrature::GaussLegendre;
 
-    /// The tables against the formulas, for every distribution, over a dense set of
-    /// directions including the sun's own and the horizon.
+    /// The tables against the formulas, for every distribution and three suns, over a dense
+    /// set of directions on the whole sphere (those below the horizon see the horizon's
+    /// gradation, at their own angle from the sun), and at the sun, the anti-sun and
+    /// cosγ = 0, where the two indicatrix tables meet.
     #[test]
     fn the_tables_give_the_formulas() {
-        let sun = sun::direction_from_angles(0.9, 2.0);
         let mut skies = vec![CieDistribution::Clear, CieDistribution::Overcast];
         skies.extend((1..=15).map(|t| CieDistribution::general(t).unwrap()));
-        for distribution in skies {
-            let sky = Sky::from_zenith_luminance(
-                distribution,
-                5_000.0,
-                SkyColour::new(20_000.0, 8_000.0),
-                sun,
-            );
-            let mut worst: f64 = 0.0;
-            for i in 0..=400 {
-                let z = i as f64 / 400.0 * 1.2 - 0.2;
-                for j in 0..720 {
-                    let phi = j as f64 * std::f64::consts::TAU / 720.0;
-                    let r = (1.0 - (z * z).min(1.0)).sqrt();
-                    let d = DVec3::new(r * phi.cos(), r * phi.sin(), z).normalize();
+        for zenith in [0.2, 0.9, 1.5] {
+            let sun = sun::direction_from_angles(zenith, 2.0);
+            let across = sun.any_orthonormal_vector();
+            for &distribution in &skies {
+                let sky = Sky::from_zenith_luminance(
+                    distribution,
+                    5_000.0,
+                    SkyColour::new(20_000.0, 8_000.0),
+                    sun,
+                );
+                let mut directions: Vec<DVec3> = vec![sun, -sun, across];
+                for i in 0..=300 {
+                    let z = -1.0 + 2.0 * i as f64 / 300.0;
+                    let r = (1.0 - z * z).max(0.0).sqrt();
+                    directions.extend((0..360).map(|j| {
+                        let phi = j as f64 * std::f64::consts::TAU / 360.0;
+                        DVec3::new(r * phi.cos(), r * phi.sin(), z)
+                    }));
+                }
+                // A fine ring about the anti-sun, where γ changes fastest with cosγ.
+                for k in 1..=200 {
+                    let angle = k as f64 * 1e-4;
+                    directions.push((-sun * angle.cos() + across * angle.sin()).normalize());
+                }
+                let mut worst: f64 = 0.0;
+                for d in directions {
                     let (a, b) = (sky.radiance(d), sky.radiance_by_formula(d));
                     for c in 0..3 {
                         worst = worst.max((a.0.0[c] / b.0.0[c] - 1.0).abs());
                     }
                 }
+                assert!(
+                    worst < 1e-6,
+                    "{distribution:?}, sun zenith {zenith}: {worst}"
+                );
             }
-            let at_sun =
-                (sky.radiance(sun).0.0[1] / sky.radiance_by_formula(sun).0.0[1] - 1.0).abs();
-            assert!(
-                worst < 1e-6 && at_sun < 1e-6,
-                "{distribution:?}: {worst}, at the sun {at_sun}"
-            );
         }
     }
 

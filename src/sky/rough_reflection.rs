@@ -26,7 +26,6 @@ use crate::numeric::quadrature::GaussLegendre;
 use crate::optics::fresnel;
 use crate::radiometry::Radiance;
 use glam::DVec3;
-use rayon::prelude::*;
 use std::sync::OnceLock;
 
 /// Nodes along the plane of incidence.
@@ -38,9 +37,13 @@ const ACROSS: [(f64, f64); 2] = [(-1.0, 0.5), (1.0, 0.5)];
 const TILT_STEPS: usize = 64;
 /// Steps over the per-axis slope deviation s, from 0 to [`MAX_SLOPE_DEVIATION`] (beyond it
 /// the last row's rule is used with the sample's own s).
-const DEVIATION_STEPS: usize = 8;
-/// s = σ/√2 for σ² = 0.245, rougher than Cox–Munk's fit at 40 m/s wind.
-pub const MAX_SLOPE_DEVIATION: f64 = 0.35;
+const DEVIATION_STEPS: usize = 12;
+/// s = σ/√2 for σ² = 0.54, beyond Cox–Munk's fit at the 100 m/s a scene may give.
+pub const MAX_SLOPE_DEVIATION: f64 = 0.52;
+/// The roughest lobe the rule is tested to within its bounds (5.4 % on the sky's
+/// reflection, 2.0 % on the albedo): Cox–Munk's σ² at about 11 m/s. Rougher lobes are
+/// further off (17 % and 9 % at σ² = 0.2), and a scene's wind beyond this gets a warning.
+pub const TESTED_SLOPE_VARIANCE: f64 = 0.06;
 /// The first row's s (the rules at s → 0 have a limit, but θ = atan(q/s) needs an s).
 const MIN_SLOPE_DEVIATION: f64 = 1e-3;
 
@@ -52,18 +55,23 @@ pub struct RoughReflection {
     /// The same for a unit radiance from every direction (the lobe's directional albedo):
     /// what a mesh seen in the reflection, standing in for the sky, is weighted by.
     pub albedo: f64,
-    /// The mean Fresnel reflectance of the facets whose reflection is not masked; the rest
-    /// of the camera's ray is transmitted, so the light from inside the water leaves with
+    /// The mean Fresnel reflectance of the facets the camera sees (masked or not: a facet
+    /// whose reflected ray meets the next wave still reflects the camera's ray); the rest of
+    /// the camera's ray is transmitted, so the light from inside the water leaves with
     /// 1 − this.
     pub facet_reflectance: f64,
 }
 
-/// A rule along the plane of incidence: nodes in units of s, weights summing to 1, and the
-/// share of the visible facets' weight that the masking of the reflected ray leaves.
+/// Two rules along the plane of incidence, nodes in units of s and weights summing to 1: for
+/// the visible facets whose reflected ray is not masked (weight p·a⁺·G1(l), for the sky and
+/// the albedo), and for all visible facets (weight p·a⁺, for the transmitted share); and
+/// the share of the visible facets' weight that the masking of the reflected ray leaves.
 #[derive(Clone, Copy, Debug, Default)]
 struct VisibleFacetRule {
     nodes: [f64; NODES_ALONG],
     weights: [f64; NODES_ALONG],
+    visible_nodes: [f64; NODES_ALONG],
+    visible_weights: [f64; NODES_ALONG],
     unmasked: f64,
 }
 
@@ -72,6 +80,12 @@ impl VisibleFacetRule {
         VisibleFacetRule {
             nodes: std::array::from_fn(|i| a.nodes[i] + (b.nodes[i] - a.nodes[i]) * f),
             weights: std::array::from_fn(|i| a.weights[i] + (b.weights[i] - a.weights[i]) * f),
+            visible_nodes: std::array::from_fn(|i| {
+                a.visible_nodes[i] + (b.visible_nodes[i] - a.visible_nodes[i]) * f
+            }),
+            visible_weights: std::array::from_fn(|i| {
+                a.visible_weights[i] + (b.visible_weights[i] - a.visible_weights[i]) * f
+            }),
             unmasked: a.unmasked + (b.unmasked - a.unmasked) * f,
         }
     }
@@ -81,9 +95,9 @@ impl VisibleFacetRule {
 fn rules() -> &'static [VisibleFacetRule] {
     static RULES: OnceLock<Vec<VisibleFacetRule>> = OnceLock::new();
     RULES.get_or_init(|| {
-        // Built in parallel, each rule on its own: the same table on any thread count.
+        // Built on the calling thread: the first call comes from inside a rayon job, and a
+        // parallel build there could run another job that waits on this same lock.
         (0..(DEVIATION_STEPS + 1) * (TILT_STEPS + 1))
-            .into_par_iter()
             .map(|k| {
                 let (j, i) = (k / (TILT_STEPS + 1), k % (TILT_STEPS + 1));
                 visible_facet_rule(i as f64 / TILT_STEPS as f64, deviation_at(j))
@@ -131,10 +145,11 @@ fn visible_facet_rule(r: f64, s: f64) -> VisibleFacetRule {
     } else {
         10.0
     };
-    let visible: f64 = points(visible_end)
+    let visible_measure: Vec<(f64, f64)> = points(visible_end)
         .into_iter()
-        .map(|(t, m)| m * visible_weight(t))
-        .sum();
+        .map(|(t, m)| (t, m * visible_weight(t)))
+        .collect();
+    let visible: f64 = visible_measure.iter().map(|p| p.1).sum();
     let measure: Vec<(f64, f64)> = points(hi)
         .into_iter()
         .map(|(t, m)| {
@@ -149,9 +164,13 @@ fn visible_facet_rule(r: f64, s: f64) -> VisibleFacetRule {
     let unmasked: f64 = measure.iter().map(|p| p.1).sum::<f64>() / visible;
     // The weight is positive on an interval of several units: a rule always exists.
     let (nodes, weights) = gauss_rule(&measure, NODES_ALONG).expect("a positive weight");
+    let (visible_nodes, visible_weights) =
+        gauss_rule(&visible_measure, NODES_ALONG).expect("a positive weight");
     VisibleFacetRule {
         nodes: std::array::from_fn(|i| nodes[i]),
         weights: std::array::from_fn(|i| weights[i]),
+        visible_nodes: std::array::from_fn(|i| visible_nodes[i]),
+        visible_weights: std::array::from_fn(|i| visible_weights[i]),
         unmasked,
     }
 }
@@ -194,22 +213,32 @@ pub fn rough_reflection(
     let across = normal.cross(along);
     let s = (0.5 * slope_variance.max(0.0)).sqrt();
     let rule = rule_for(s, (1.0 - mu * mu).sqrt() / mu);
+    // The facet of slopes (s t, s u): normal ∝ n − z₁ e₁ − z₂ e₂, and its Fresnel
+    // reflectance of the camera's ray.
+    let facet = |t: f64, u: f64| {
+        let facet = (normal - along * (s * t) - across * (s * u)).normalize();
+        let cos_facet = facet.dot(to_camera).max(0.0);
+        (facet, cos_facet, fresnel::reflectance(cos_facet, eta))
+    };
     let mut sky_sum = Radiance::ZERO;
-    let mut facet_reflectance = 0.0;
+    let mut albedo = 0.0;
     for (t, w) in rule.nodes.into_iter().zip(rule.weights) {
         for (u, v) in ACROSS {
-            // The facet of slopes (s t, s u): normal ∝ n − z₁ e₁ − z₂ e₂.
-            let facet = (normal - along * (s * t) - across * (s * u)).normalize();
-            let cos_facet = facet.dot(to_camera).max(0.0);
-            let fresnel = fresnel::reflectance(cos_facet, eta) * (w * v);
-            let incoming = facet * (2.0 * cos_facet) - to_camera;
-            facet_reflectance += fresnel;
-            sky_sum += sky.radiance(incoming) * fresnel;
+            let (m, cos_facet, fresnel) = facet(t, u);
+            let incoming = m * (2.0 * cos_facet) - to_camera;
+            albedo += fresnel * (w * v);
+            sky_sum += sky.radiance(incoming) * (fresnel * (w * v));
+        }
+    }
+    let mut facet_reflectance = 0.0;
+    for (t, w) in rule.visible_nodes.into_iter().zip(rule.visible_weights) {
+        for (u, v) in ACROSS {
+            facet_reflectance += facet(t, u).2 * (w * v);
         }
     }
     RoughReflection {
         sky: sky_sum * rule.unmasked,
-        albedo: facet_reflectance * rule.unmasked,
+        albedo: albedo * rule.unmasked,
         facet_reflectance,
     }
 }
@@ -247,8 +276,10 @@ mod tests {
 
     /// ∫ L(l) f(l, o) μ_l dl by the glint BRDF itself (`GlintBrdf::value`, D, Smith's G and
     /// Fresnel), over a fine grid of half-vector slopes: l is o mirrored about h, dl =
-    /// 4 (h·o) (h·n)³ d²z. Returns the sky's reflection and the albedo (L = 1).
-    fn by_the_brdf(sky: &Sky, view: DVec3, normal: DVec3, variance: f64) -> (Radiance, f64) {
+    /// 4 (h·o) (h·n)³ d²z. Returns the sky's reflection, the albedo (L = 1), and the mean
+    /// Fresnel reflectance of the visible facets, ∫ p a⁺ F / ∫ p a⁺ over the same grid
+    /// (p the Gaussian slope density, a = (h·o)/((h·n) μ_o)).
+    fn by_the_brdf(sky: &Sky, view: DVec3, normal: DVec3, variance: f64) -> (Radiance, f64, f64) {
         let brdf = GlintBrdf::new(variance, ETA).unwrap();
         let tangent = normal.any_orthonormal_vector();
         let bitangent = normal.cross(tangent);
@@ -259,6 +290,7 @@ mod tests {
         let (steps, extent) = (700, 6.0 * sigma);
         let dz = 2.0 * extent / steps as f64;
         let (mut sky_sum, mut albedo) = (Radiance::ZERO, 0.0);
+        let (mut seen, mut seen_fresnel) = (0.0, 0.0);
         for i in 0..steps {
             for j in 0..steps {
                 let zx = -extent + (i as f64 + 0.5) * dz;
@@ -268,35 +300,42 @@ mod tests {
                 if cos_oh <= 0.0 {
                     continue;
                 }
+                let hz = h.dot(normal);
+                let density = (-(zx * zx + zy * zy) / variance).exp();
+                let seen_share = density * cos_oh / (hz * outgoing.z);
+                seen += seen_share;
+                seen_fresnel += seen_share * fresnel::reflectance(cos_oh, ETA);
                 let incoming = h * (2.0 * cos_oh) - to_camera;
                 let li = local(incoming);
                 if li.z <= 0.0 {
                     continue;
                 }
-                let hz = h.dot(normal);
                 let weight =
                     brdf.value(li, outgoing) * li.z * 4.0 * cos_oh * hz * hz * hz * dz * dz;
                 albedo += weight;
                 sky_sum += sky.radiance(incoming) * weight;
             }
         }
-        (sky_sum, albedo)
+        (sky_sum, albedo, seen_fresnel / seen)
     }
 
     /// The rule's reflection of a CIE clear sky against the BRDF's own integral, from
-    /// straight down to grazing views, calm to rough, on flat and on tilted normals. The
-    /// bounds (6 %, 2.5 %) are the measured worst errors rounded up to the half percent:
-    /// sky 5.4 % (looking down toward the
+    /// straight down to grazing views, calm to a 100 m/s gale's σ² = 0.5, on flat and on
+    /// tilted normals. Up to [`TESTED_SLOPE_VARIANCE`] the bounds (6 %, 2.5 %, 0.5 %) are
+    /// the measured worst errors rounded up: sky 5.4 % (σ² = 0.06 looking down toward the
     /// sun's azimuth, where the circumsolar peak e^(−3γ) varies faster across the lobe than
     /// 4 × 2 nodes follow), albedo 2.0 % (σ² = 0.06 at 30° elevation: the masking of the
-    /// reflected ray is taken in the plane of incidence only). Six nodes along, or three
-    /// across, change neither by more than 0.5 %. A mirror about the shading normal, as
-    /// before this rule, is off by up to 363 % on the same cases (the printed `mirror`).
+    /// reflected ray is taken in the plane of incidence only), the visible facets' mean
+    /// Fresnel 0.09 %. Rougher, the errors grow (σ² = 0.2: 17 %, 9.3 %, 0.7 %; σ² = 0.5:
+    /// 56 %, 25 %, 2.5 %): only energy is asserted there, and a scene's wind beyond the
+    /// tested range is warned of. A mirror about the shading normal, as before this rule, is
+    /// too bright by up to 4.6 × on the tested cases (σ² = 0.06 at 1.5° elevation; the
+    /// printed `mirror` is the ratio less 1).
     #[test]
     fn the_rule_reflects_the_sky_as_the_glint_brdf_does() {
         let sky = clear_sky();
-        let (mut worst_sky, mut worst_albedo, mut worst_mirror): (f64, f64, f64) = (0.0, 0.0, 0.0);
-        for variance in [0.002, 0.01, 0.0286, 0.06] {
+        let (mut worst, mut rough) = ([0.0f64; 4], [0.0f64; 3]);
+        for variance in [0.002, 0.01, 0.0286, 0.06, 0.2, 0.5] {
             for elevation in [80.0, 30.0, 10.0, 4.0, 1.5] {
                 for azimuth in [45.0, 135.0, 225.0] {
                     for normal in [DVec3::Z, tilted(0.1, -0.05)] {
@@ -305,32 +344,53 @@ mod tests {
                             continue;
                         }
                         let rule = rough_reflection(&sky, v, normal, variance, ETA);
-                        let (truth, albedo) = by_the_brdf(&sky, v, normal, variance);
+                        let (truth, albedo, seen_fresnel) = by_the_brdf(&sky, v, normal, variance);
                         let mirror = v - normal * (2.0 * v.dot(normal));
                         let mirrored = sky.radiance(mirror).0.luminance()
                             * fresnel::reflectance(-v.dot(normal), ETA);
                         let luminance = truth.0.luminance();
-                        let sky_error = (rule.sky.0.luminance() / luminance - 1.0).abs();
-                        let albedo_error = (rule.albedo / albedo - 1.0).abs();
-                        let mirror_error = (mirrored / luminance - 1.0).abs();
-                        worst_sky = worst_sky.max(sky_error);
-                        worst_albedo = worst_albedo.max(albedo_error);
-                        worst_mirror = worst_mirror.max(mirror_error);
+                        let errors = [
+                            (rule.sky.0.luminance() / luminance - 1.0).abs(),
+                            (rule.albedo / albedo - 1.0).abs(),
+                            (rule.facet_reflectance / seen_fresnel - 1.0).abs(),
+                            (mirrored / luminance - 1.0).abs(),
+                        ];
+                        let tested = variance <= TESTED_SLOPE_VARIANCE;
+                        let into = if tested {
+                            &mut worst[..]
+                        } else {
+                            &mut rough[..]
+                        };
+                        for (w, e) in into.iter_mut().zip(errors) {
+                            *w = w.max(e);
+                        }
                         println!(
                             "σ² {variance} elevation {elevation} azimuth {azimuth} n {normal:.2}: \
-                             sky {sky_error:.4} albedo {albedo_error:.4} mirror {mirror_error:.3}"
+                             sky {:.4} albedo {:.4} facets {:.4} mirror {:.3}",
+                            errors[0], errors[1], errors[2], errors[3]
                         );
                         // Energy: what the facets reflect, less what masking loses, plus
                         // what they transmit, is at most the incident.
-                        assert!(rule.albedo <= rule.facet_reflectance + 1e-12);
+                        assert!(rule.albedo <= rule.facet_reflectance + 1e-3);
                         assert!((0.0..=1.0).contains(&rule.facet_reflectance));
                     }
                 }
             }
         }
-        println!("worst: sky {worst_sky:.4}, albedo {worst_albedo:.4}, mirror {worst_mirror:.3}");
-        assert!(worst_sky < 0.06, "{worst_sky}");
-        assert!(worst_albedo < 0.025, "{worst_albedo}");
+        let [sky_error, albedo_error, facet_error, mirror_error] = worst;
+        println!(
+            "worst up to σ² {TESTED_SLOPE_VARIANCE}: sky {sky_error:.4}, albedo \
+             {albedo_error:.4}, facets {facet_error:.4}, mirror {mirror_error:.3}; \
+             rougher: sky {:.4}, albedo {:.4}, facets {:.4}",
+            rough[0], rough[1], rough[2]
+        );
+        assert!(sky_error < 0.06, "{sky_error}");
+        assert!(albedo_error < 0.025, "{albedo_error}");
+        assert!(facet_error < 0.005, "{facet_error}");
+        assert!(
+            mirror_error > 1.0,
+            "the mirror is far off at grazing views: {mirror_error}"
+        );
     }
 
     /// As the lobe narrows, the reflection becomes the mirror's: Fresnel times the sky along
@@ -357,7 +417,8 @@ mod tests {
     }
 
     /// Rougher water seen at a grazing angle reflects less: the facets the camera sees are
-    /// tilted toward it (lower Fresnel), and what the others reflect is masked.
+    /// tilted toward it (lower Fresnel), and what the others reflect is masked. Prints the
+    /// figures docs/waves.md quotes for σ² = 0.0286 (5 m/s).
     #[test]
     fn roughness_darkens_the_grazing_reflection() {
         let sky = clear_sky();
@@ -370,6 +431,20 @@ mod tests {
                 "σ² {variance}: {albedo} after {previous}"
             );
             previous = albedo;
+        }
+        for elevation in [0.5f64, 1.5, 4.0, 10.0, 30.0] {
+            let v = view(elevation, 60.0);
+            let lobe = rough_reflection(&sky, v, DVec3::Z, 0.0286, ETA);
+            let e = elevation.to_radians();
+            let unmasked = rule_for((0.5f64 * 0.0286).sqrt(), e.cos() / e.sin()).unmasked;
+            println!(
+                "σ² 0.0286, elevation {elevation}°: Fresnel {:.3}, visible facets {:.3}, \
+                 albedo {:.3}, masked share {:.3}",
+                fresnel::reflectance(e.sin(), ETA),
+                lobe.facet_reflectance,
+                lobe.albedo,
+                1.0 - unmasked
+            );
         }
     }
 }
