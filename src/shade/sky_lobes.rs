@@ -4,8 +4,8 @@
 //! the pixel's samples.
 //!
 //! Why: the lobe takes eight sky lookups where the mirror takes one, and at 4 samples per
-//! pixel evaluating it per sample added about 80 % to the lake-wind frame (one run,
-//! docs/waves.md §6). The sky blurred by the lobe changes slowly across a pixel: the
+//! pixel evaluating it per sample added about 80 % to the lake-wind frame (measured once,
+//! with a build that did so: docs/waves.md §6). The sky blurred by the lobe changes slowly across a pixel: the
 //! resolved waves' normals vary within a pixel by a fraction of their slope (a component is
 //! resolved only from 4 footprints long), and the lobe averages the sky over slopes of the
 //! unresolved σ, which the pixel's samples share. The samples' offsets are point-symmetric
