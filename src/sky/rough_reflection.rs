@@ -16,8 +16,10 @@
 //! That mean is taken by a Gauss rule along the plane of incidence for the weight
 //! p(z₁) a⁺(z₁) G1(l), and by Gauss–Hermite across it. Both of the weight's kinks, where the
 //! facets turn away from the camera and (at half that tilt) where their reflected ray turns
-//! below the surface, are then the rule's end points, not points inside it. The rule along
-//! depends on s tan θ_o and s, s = σ/√2, and is tabulated once per process.
+//! below the surface, are then the rule's end points, not points inside it. A second rule,
+//! for p a⁺ alone, gives the mean Fresnel of all the facets the camera sees, through which
+//! the light from inside the water leaves. Both rules depend on s tan θ_o and s, s = σ/√2,
+//! and are tabulated once per process.
 
 use super::Sky;
 use super::glint::smith_masking;
