@@ -11,7 +11,7 @@ use crate::load::{
     LoadError, LoadOptions, SurveyLoadError, load_model, load_shoreline, load_soundings,
 };
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
-use crate::raster::{self, RasterScene, RasterTarget, SunShadows, WaterPlane};
+use crate::raster::{self, Coverage, RasterScene, RasterTarget, SunShadows, WaterPlane};
 use crate::scene::{BathymetrySpec, BottomPath, Scene};
 use crate::shade::wave_jets::PixelWaveJets;
 use crate::shade::{self, FrameLighting, Lighting, SpectralLighting, SunOnWater};
@@ -619,10 +619,12 @@ pub fn render_passes(
     let mut sky_lobes = None;
     // The frame's waves (and its near-field grid) are set up from the first pass.
     let mut waves = None;
-    let mut mirror = prepared
-        .mirrored
-        .as_ref()
-        .map(|_| RasterTarget::new(width, height));
+    let mut mirror = prepared.mirrored.as_ref().map(|_| {
+        (
+            RasterTarget::new(width, height),
+            Coverage::new(width, height),
+        )
+    });
     let mut shadows: Option<SunShadows> = None;
     for (pass, offset) in offsets.into_iter().enumerate() {
         scan_convert(prepared, offset, &mut target, progress);
@@ -641,9 +643,10 @@ pub fn render_passes(
         resolve_water(prepared, waves, wave_jets.as_ref(), &mut target);
         // The mirrored view, only where the pass sees water.
         let reflecting = match (&prepared.mirrored, &mut mirror) {
-            (Some(geometry), Some(m)) if sees_water(&target.gbuffer) => {
+            (Some(geometry), Some((m, drawn))) if sees_water(&target.gbuffer) => {
                 raster::render_gbuffer_into(geometry, &prepared.camera, offset, None, m, &|| {});
-                Some(m)
+                drawn.fill_from(&m.visibility);
+                Some((&*m, &*drawn))
             }
             _ => None,
         };
@@ -654,7 +657,7 @@ pub fn render_passes(
         {
             let receivers = shadow_receivers(
                 &target.gbuffer,
-                reflecting.as_deref().map(|m| &m.gbuffer),
+                reflecting.map(|(m, _)| &m.gbuffer),
                 prepared.level_render,
             );
             shadows = SunShadows::build(
@@ -664,8 +667,9 @@ pub fn render_passes(
                 shadow_map_resolution(width, height),
             );
         }
-        let view = reflecting.map(|m| shade::MirrorView {
+        let view = reflecting.map(|(m, drawn)| shade::MirrorView {
             gbuffer: &m.gbuffer,
+            drawn,
             camera: &prepared.camera,
             sample_offset: offset,
             lighting: &prepared.lighting,

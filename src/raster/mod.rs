@@ -16,6 +16,7 @@
 
 pub mod bands;
 pub mod clip;
+pub mod coverage;
 pub mod gbuffer;
 pub mod mirror;
 pub mod scene;
@@ -26,6 +27,7 @@ pub mod water_plane;
 use crate::camera::PinholeCamera;
 use bands::{Fragment, bin, scan_convert};
 use clip::{ClipPlanes, ClipVertex, clip_triangle};
+pub use coverage::Coverage;
 use gbuffer::{GBuffer, VisSample};
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;

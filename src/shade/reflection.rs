@@ -18,9 +18,9 @@
 
 use crate::camera::PinholeCamera;
 use crate::radiometry::{Radiance, Rgb};
-use crate::raster::SunShadows;
 use crate::raster::gbuffer::{GBuffer, GSample, SurfaceKind};
 use crate::raster::mirror::{mirror_direction, mirror_point};
+use crate::raster::{Coverage, SunShadows};
 use glam::{DVec3, Vec2, Vec3};
 
 use super::Lighting;
@@ -38,6 +38,9 @@ const RAY_TOLERANCE_PX: f64 = 2.0;
 pub struct MirrorView<'a> {
     /// The mirrored G-buffer (positions in mirrored render coordinates).
     pub gbuffer: &'a GBuffer,
+    /// Which samples of `gbuffer` hold a mesh (all of them opaque: the mirrored scene has no
+    /// water), asked before the G-buffer itself is read.
+    pub drawn: &'a Coverage,
     pub camera: &'a PinholeCamera,
     pub sample_offset: Vec2,
     pub lighting: &'a Lighting,
@@ -67,17 +70,19 @@ impl MirrorView<'_> {
         let w = water.as_dvec3();
         let distance_to =
             |g: &crate::raster::gbuffer::GSample| (g.position.as_dvec3() - w).length();
-        let flat = self.gbuffer.at(x, y);
-        let t0 = if flat.kind == SurfaceKind::Opaque {
-            distance_to(flat)
+        // The coverage mask first: most lookups of wave-tilted rays land on the sky, and the
+        // mask answers those from cache where the G-buffer would miss.
+        let t0 = if self.drawn.is_drawn(x, y) {
+            distance_to(self.gbuffer.at(x, y))
         } else {
             FAR_M
         };
         let first = self.nearest_sample(w + along * t0)?;
-        let hit = self.gbuffer.at(first.0, first.1);
-        if hit.kind != SurfaceKind::Opaque {
+        if !self.drawn.is_drawn(first.0, first.1) {
             return None;
         }
+        let hit = self.gbuffer.at(first.0, first.1);
+        debug_assert_eq!(hit.kind, SurfaceKind::Opaque);
         // Refined with the distance of the geometry found.
         let refined = self.nearest_sample(w + along * distance_to(hit));
         // The image holds one surface per pixel, not the scene: a pixel found this way can
@@ -86,10 +91,10 @@ impl MirrorView<'_> {
         // `RAY_TOLERANCE_PX` pixel footprints of it; otherwise the ray is taken to leave
         // for the sky.
         let on_ray = |(i, j): (u32, u32)| {
-            let g = self.gbuffer.at(i, j);
-            if g.kind != SurfaceKind::Opaque {
+            if !self.drawn.is_drawn(i, j) {
                 return false;
             }
+            let g = self.gbuffer.at(i, j);
             let d = g.position.as_dvec3() - w;
             let s = d.dot(along);
             let footprint = g.position.as_dvec3().length() / self.camera.focal_px();
