@@ -32,8 +32,10 @@ use std::sync::OnceLock;
 
 /// Nodes along the plane of incidence.
 pub const NODES_ALONG: usize = 4;
-/// Gauss–Hermite nodes across it, for the unit normal density: ±1, each of weight ½.
-const ACROSS: [(f64, f64); 2] = [(-1.0, 0.5), (1.0, 0.5)];
+/// The two Gauss–Hermite nodes across it, for the unit normal density, are ±this, each of
+/// weight ½. The pair's facets, tilted either way across the plane of incidence, see the
+/// camera (which lies in that plane) at the same angle: one Fresnel serves both.
+const ACROSS_NODE: f64 = 1.0;
 /// Steps of the tabulated rules over r = q/(1 + q), q = s tan θ_o, from 0 (seen from
 /// straight above: the plain Gaussian) to 1 (grazing: only facets tilted toward the camera).
 const TILT_STEPS: usize = 64;
@@ -215,28 +217,33 @@ pub fn rough_reflection(
     let across = normal.cross(along);
     let s = (0.5 * slope_variance.max(0.0)).sqrt();
     let rule = rule_for(s, (1.0 - mu * mu).sqrt() / mu);
-    // The facet of slopes (s t, s u): normal ∝ n − z₁ e₁ − z₂ e₂, and its Fresnel
-    // reflectance of the camera's ray.
-    let facet = |t: f64, u: f64| {
-        let facet = (normal - along * (s * t) - across * (s * u)).normalize();
-        let cos_facet = facet.dot(to_camera).max(0.0);
-        (facet, cos_facet, fresnel::reflectance(cos_facet, eta))
+    // The facets of slopes (s t, ±s u): normals ∝ n − z₁ e₁ ∓ z₂ e₂, of one length, and
+    // (e₂ ⟂ the camera's ray) at one angle to that ray, so of one Fresnel reflectance.
+    let sin_view = (1.0 - mu * mu).sqrt();
+    let across_tilt = s * ACROSS_NODE;
+    // 1/|n − z₁ e₁ ∓ z₂ e₂| and the cosine to the camera's ray of the pair at t = z₁/s.
+    let pair = |t: f64| {
+        let inverse_length = 1.0 / (1.0 + (s * t).powi(2) + across_tilt * across_tilt).sqrt();
+        let cos_facet = ((mu - s * t * sin_view) * inverse_length).max(0.0);
+        (inverse_length, cos_facet)
     };
     let mut sky_sum = Radiance::ZERO;
     let mut albedo = 0.0;
     for (t, w) in rule.nodes.into_iter().zip(rule.weights) {
-        for (u, v) in ACROSS {
-            let (m, cos_facet, fresnel) = facet(t, u);
-            let incoming = m * (2.0 * cos_facet) - to_camera;
-            albedo += fresnel * (w * v);
-            sky_sum += sky.radiance(incoming) * (fresnel * (w * v));
-        }
+        let (inverse_length, cos_facet) = pair(t);
+        let fresnel = fresnel::reflectance(cos_facet, eta);
+        let tilted = normal - along * (s * t);
+        let incoming = |sign: f64| {
+            let facet = (tilted - across * (sign * across_tilt)) * inverse_length;
+            facet * (2.0 * cos_facet) - to_camera
+        };
+        albedo += fresnel * w;
+        sky_sum +=
+            (sky.radiance(incoming(1.0)) + sky.radiance(incoming(-1.0))) * (0.5 * fresnel * w);
     }
     let mut facet_reflectance = 0.0;
     for (t, w) in rule.visible_nodes.into_iter().zip(rule.visible_weights) {
-        for (u, v) in ACROSS {
-            facet_reflectance += facet(t, u).2 * (w * v);
-        }
+        facet_reflectance += fresnel::reflectance(pair(t).1, eta) * w;
     }
     RoughReflection {
         sky: sky_sum * rule.unmasked,
