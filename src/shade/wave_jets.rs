@@ -20,7 +20,7 @@ use super::wave_normals::{bumped_normal, footprint_m, unresolved_slope_variance}
 use crate::camera::PinholeCamera;
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
 use crate::waves::frame_waves::FrameWaves;
-use glam::{DVec2, DVec3, Vec2, Vec3};
+use glam::{DVec2, DVec3, Vec2};
 use rayon::prelude::*;
 
 /// One pixel's expansion point and the filtered slope's value and gradient there.
@@ -34,12 +34,13 @@ struct WaveJet {
     hessian: [f32; 3],
     /// The slope variance of what the pixel does not resolve, for the glint lobe.
     slope_variance: f32,
-    /// The bumped normal at `centre` (as the samples' normals are made from their slopes).
-    normal: Vec3,
     /// False where the centre ray does not reach the water (sky, horizon): those pixels'
     /// samples sum the components themselves.
     valid: bool,
 }
+
+// Every pass reads the frame's jets: they are kept small.
+const _: () = assert!(std::mem::size_of::<WaveJet>() == 36);
 
 /// The slope of what a sample's pixel resolves, and the variance of the rest.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -98,7 +99,6 @@ impl PixelWaveJets {
                             &slopes.sea,
                             wind_slope_variance,
                         ) as f32,
-                        normal: bumped_normal(slope, centre).as_vec3(),
                         valid: true,
                     };
                 }
@@ -111,7 +111,11 @@ impl PixelWaveJets {
     pub fn centre(&self, index: usize, level_render: f64) -> Option<(DVec3, DVec3, f64)> {
         let jet = self.jets.get(index).filter(|j| j.valid)?;
         let point = DVec3::new(jet.centre.x as f64, jet.centre.y as f64, level_render);
-        Some((point, jet.normal.as_dvec3(), jet.slope_variance as f64))
+        // The normal is made from the stored slope, as the samples' normals are: storing it
+        // too would make the frame's jets a third larger (48 bytes a pixel, not 36), and they
+        // are read by every pass.
+        let normal = bumped_normal(jet.slope.as_dvec2(), point);
+        Some((point, normal, jet.slope_variance as f64))
     }
 
     /// The number of pixels, with a jet or not.
