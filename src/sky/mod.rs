@@ -106,7 +106,11 @@ impl Sky {
 
     /// Radiance arriving from `direction` (unit, pointing toward the sky element). Directions
     /// below the horizon see the horizon's radiance.
-    #[inline]
+    ///
+    /// Always inlined: the glint lobe looks up the sky eight times per water pixel, and the
+    /// lookups, short chains of a square root and two table reads, overlap only when inlined
+    /// (the 1080p lake-wind frame's lobes took 106 ms instead of 147).
+    #[inline(always)]
     pub fn radiance(&self, direction: DVec3) -> Radiance {
         let last = (SKY_NODES - 1) as f64;
         let lerp = |x: f64| {
