@@ -8,6 +8,7 @@ pub mod sky_lobes;
 pub mod spectral;
 pub mod surface;
 pub mod water;
+pub mod water_spans;
 pub mod wave_jets;
 pub mod wave_normals;
 
@@ -300,7 +301,7 @@ pub fn shade_into_with(
                             },
                             SunOnWater::Lobe => water::SunReflection::Lobe {
                                 slope_variance: g.slope_variance as f64,
-                                pixel_lobe: sky_lobes.and_then(|l| l.get(y * width + x)),
+                                pixel_lobe: sky_lobes.and_then(|l| l.get(x as u32, y as u32)),
                             },
                         };
                         let normal = g.normal.as_dvec3();

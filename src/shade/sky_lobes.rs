@@ -19,6 +19,7 @@
 //! reflect their own sky, evaluates the lobe per sample.
 
 use super::Lighting;
+use super::water_spans::WaterSpans;
 use super::wave_jets::PixelWaveJets;
 use rayon::prelude::*;
 
@@ -31,9 +32,10 @@ pub struct SkyThroughLobe {
     pub facet_reflectance: f32,
 }
 
-/// The frame's pixels' lobes, one per pixel with a wave jet.
+/// The frame's pixels' lobes, one per pixel with a wave jet, kept over the jets' spans.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PixelSkyLobes {
+    spans: WaterSpans,
     lobes: Vec<Option<SkyThroughLobe>>,
 }
 
@@ -54,13 +56,16 @@ impl PixelSkyLobes {
                 lighting.sky_through_lobe(point.normalize(), normal, slope_variance)
             })
             .collect();
-        Some(PixelSkyLobes { lobes })
+        Some(PixelSkyLobes {
+            spans: jets.spans().clone(),
+            lobes,
+        })
     }
 
-    /// Pixel `index`'s lobe (row-major), if it has one.
+    /// Pixel (`x`, `y`)'s lobe, if it has one.
     #[inline]
-    pub fn get(&self, index: usize) -> Option<SkyThroughLobe> {
-        self.lobes.get(index).copied().flatten()
+    pub fn get(&self, x: u32, y: u32) -> Option<SkyThroughLobe> {
+        self.lobes.get(self.spans.index(x, y)?).copied().flatten()
     }
 
     /// How many pixels hold a lobe (of all the frame's pixels).

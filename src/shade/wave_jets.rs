@@ -16,6 +16,7 @@
 //! per sample; at 4 samples per pixel the waves' share of the frame falls to about a third
 //! (docs/performance.md).
 
+use super::water_spans::WaterSpans;
 use super::wave_normals::{bumped_normal, footprint_m, unresolved_slope_variance};
 use crate::camera::PinholeCamera;
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
@@ -49,9 +50,11 @@ pub struct SampleSlope {
     pub slope_variance: f64,
 }
 
-/// A frame's per-pixel wave jets, in the G-buffer's row-major pixel order.
+/// A frame's per-pixel wave jets, over the water's spans of its first pass (the rows'
+/// stretches from their first water pixel to their last: `shade::water_spans`).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PixelWaveJets {
+    spans: WaterSpans,
     jets: Vec<WaveJet>,
 }
 
@@ -66,48 +69,48 @@ impl PixelWaveJets {
         waves: &FrameWaves,
         wind_slope_variance: Option<f64>,
     ) -> PixelWaveJets {
-        let width = camera.width() as usize;
         let camera_site = camera.position_site();
         let level_render = water_level_m - camera_site.z;
         let focal_px = camera.focal_px();
-        let mut jets = vec![WaveJet::default(); width * camera.height() as usize];
-        jets.par_chunks_mut(width)
-            .zip(gbuffer.samples.par_chunks(width))
-            .enumerate()
-            .for_each(|(y, (row, samples))| {
-                for (x, (jet, sample)) in row.iter_mut().zip(samples).enumerate() {
-                    if sample.kind != SurfaceKind::Water {
-                        continue;
-                    }
-                    let pixel = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
-                    let direction = camera.ray_direction(pixel);
-                    if direction.z >= 0.0 || level_render >= 0.0 {
-                        continue;
-                    }
-                    let centre = direction * (level_render / direction.z);
-                    let footprint = footprint_m(centre, focal_px);
-                    let plan = DVec2::new(camera_site.x + centre.x, camera_site.y + centre.y);
-                    let slopes = waves.filtered_jet(footprint, plan);
-                    let slope = slopes.swell.gradient + slopes.sea.gradient;
-                    let hessian = [slopes.hessian.xx, slopes.hessian.xy, slopes.hessian.yy];
-                    *jet = WaveJet {
-                        centre: Vec2::new(centre.x as f32, centre.y as f32),
-                        slope: slope.as_vec2(),
-                        hessian: hessian.map(|h| h as f32),
-                        slope_variance: unresolved_slope_variance(
-                            &slopes.swell,
-                            &slopes.sea,
-                            wind_slope_variance,
-                        ) as f32,
-                        valid: true,
-                    };
+        let spans = WaterSpans::of_water(gbuffer);
+        let mut jets = vec![WaveJet::default(); spans.len()];
+        spans.rows_mut(&mut jets).into_par_iter().for_each(|row| {
+            let y = row.y;
+            for (k, jet) in row.values.iter_mut().enumerate() {
+                let x = row.first_x + k as u32;
+                if gbuffer.at(x, y).kind != SurfaceKind::Water {
+                    continue;
                 }
-            });
-        PixelWaveJets { jets }
+                let pixel = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
+                let direction = camera.ray_direction(pixel);
+                if direction.z >= 0.0 || level_render >= 0.0 {
+                    continue;
+                }
+                let centre = direction * (level_render / direction.z);
+                let footprint = footprint_m(centre, focal_px);
+                let plan = DVec2::new(camera_site.x + centre.x, camera_site.y + centre.y);
+                let slopes = waves.filtered_jet(footprint, plan);
+                let slope = slopes.swell.gradient + slopes.sea.gradient;
+                let hessian = [slopes.hessian.xx, slopes.hessian.xy, slopes.hessian.yy];
+                *jet = WaveJet {
+                    centre: Vec2::new(centre.x as f32, centre.y as f32),
+                    slope: slope.as_vec2(),
+                    hessian: hessian.map(|h| h as f32),
+                    slope_variance: unresolved_slope_variance(
+                        &slopes.swell,
+                        &slopes.sea,
+                        wind_slope_variance,
+                    ) as f32,
+                    valid: true,
+                };
+            }
+        });
+        PixelWaveJets { spans, jets }
     }
 
-    /// Pixel `index`'s expansion point (render coordinates, the camera at the origin), its
-    /// bumped normal there and its unresolved slope variance, or None where it has no jet.
+    /// Jet `index`'s (in the spans' dense order) expansion point (render coordinates, the
+    /// camera at the origin), its bumped normal there and its unresolved slope variance, or
+    /// None where its pixel has no jet.
     pub fn centre(&self, index: usize, level_render: f64) -> Option<(DVec3, DVec3, f64)> {
         let jet = self.jets.get(index).filter(|j| j.valid)?;
         let point = DVec3::new(jet.centre.x as f64, jet.centre.y as f64, level_render);
@@ -118,7 +121,12 @@ impl PixelWaveJets {
         Some((point, normal, jet.slope_variance as f64))
     }
 
-    /// The number of pixels, with a jet or not.
+    /// The pixels the jets are kept for.
+    pub fn spans(&self) -> &WaterSpans {
+        &self.spans
+    }
+
+    /// The number of jets' places (the spans' pixels, with a jet or not).
     pub fn len(&self) -> usize {
         self.jets.len()
     }
@@ -127,10 +135,10 @@ impl PixelWaveJets {
         self.jets.is_empty()
     }
 
-    /// The slope at the water sample `index` (its pixel, row-major) at render-frame plan
-    /// position `plan`, or None where the pixel has no jet.
-    pub fn slope_at(&self, index: usize, plan: Vec2) -> Option<SampleSlope> {
-        let jet = self.jets.get(index).filter(|j| j.valid)?;
+    /// The slope at the water sample of pixel (`x`, `y`) at render-frame plan position
+    /// `plan`, or None where the pixel has no jet.
+    pub fn slope_at(&self, x: u32, y: u32, plan: Vec2) -> Option<SampleSlope> {
+        let jet = self.jets.get(self.spans.index(x, y)?).filter(|j| j.valid)?;
         let d = plan - jet.centre;
         let [xx, xy, yy] = jet.hessian;
         let gradient = jet.slope + Vec2::new(xx * d.x + xy * d.y, xy * d.x + yy * d.y);

@@ -58,32 +58,36 @@ pub fn bump_water_normals(
     }
     let camera_site = camera.position_site();
     let focal_px = camera.focal_px();
+    let width = gbuffer.width as usize;
     gbuffer
         .samples
-        .par_iter_mut()
+        .par_chunks_mut(width)
         .enumerate()
-        .for_each(|(index, g)| {
-            if g.kind != SurfaceKind::Water {
-                return;
-            }
-            let position = g.position.as_dvec3();
-            let from_jet = jets.and_then(|j| j.slope_at(index, g.position.truncate()));
-            let slope = from_jet.unwrap_or_else(|| {
-                let footprint = footprint_m(position, focal_px);
-                let site = camera_site + position;
-                let plan = DVec2::new(site.x, site.y);
-                let slopes = waves.filtered_slopes(footprint, plan);
-                SampleSlope {
-                    gradient: slopes.swell.gradient + slopes.sea.gradient,
-                    slope_variance: unresolved_slope_variance(
-                        &slopes.swell,
-                        &slopes.sea,
-                        wind_slope_variance,
-                    ),
+        .for_each(|(y, row)| {
+            for (x, g) in row.iter_mut().enumerate() {
+                if g.kind != SurfaceKind::Water {
+                    continue;
                 }
-            });
-            g.normal = bumped_normal(slope.gradient, position).as_vec3();
-            g.slope_variance = slope.slope_variance as f32;
+                let position = g.position.as_dvec3();
+                let from_jet =
+                    jets.and_then(|j| j.slope_at(x as u32, y as u32, g.position.truncate()));
+                let slope = from_jet.unwrap_or_else(|| {
+                    let footprint = footprint_m(position, focal_px);
+                    let site = camera_site + position;
+                    let plan = DVec2::new(site.x, site.y);
+                    let slopes = waves.filtered_slopes(footprint, plan);
+                    SampleSlope {
+                        gradient: slopes.swell.gradient + slopes.sea.gradient,
+                        slope_variance: unresolved_slope_variance(
+                            &slopes.swell,
+                            &slopes.sea,
+                            wind_slope_variance,
+                        ),
+                    }
+                });
+                g.normal = bumped_normal(slope.gradient, position).as_vec3();
+                g.slope_variance = slope.slope_variance as f32;
+            }
         });
 }
 
