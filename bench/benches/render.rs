@@ -6,9 +6,10 @@ use aquatint::raster::{render_gbuffer, sample_offsets};
 use aquatint::render::{RenderSettings, prepare, render};
 use aquatint::scene::load_scene;
 use aquatint::shade::shade_into;
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
+use std::hint::black_box;
 use std::path::Path;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 fn default_scene() -> aquatint::scene::Scene {
     load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/lake.toml")).unwrap()
@@ -166,6 +167,47 @@ fn waves(c: &mut Criterion) {
         });
     }
     group.finish();
+
+    // The budget's own measure: the still frame and the wind's rendered in turn, so that
+    // the machine's drift between two benchmarks (on a shared machine, often more than the
+    // waves' cost) does not enter their ratio. Criterion's figure is the time the waves add
+    // to a frame; the ratio to the still frames of the same iterations is printed at the end.
+    let still = prepare(&scene_named("lake.toml"), &settings).unwrap();
+    let wind = prepare(&scene_named("lake-wind.toml"), &settings).unwrap();
+    let totals = std::cell::Cell::new((Duration::ZERO, Duration::ZERO, 0u64));
+    let mut group = c.benchmark_group("waves 1920x1080, interleaved");
+    group
+        .sample_size(10)
+        .sampling_mode(SamplingMode::Flat)
+        .measurement_time(Duration::from_secs(40));
+    group.bench_function(
+        "time 16 wind components add to a frame (4 samples per pixel)",
+        |b| {
+            b.iter_custom(|iters| {
+                let (mut still_time, mut wind_time) = (Duration::ZERO, Duration::ZERO);
+                for _ in 0..iters {
+                    let start = Instant::now();
+                    black_box(render(&still, &settings, &|| {}));
+                    still_time += start.elapsed();
+                    let start = Instant::now();
+                    black_box(render(&wind, &settings, &|| {}));
+                    wind_time += start.elapsed();
+                }
+                let (s, w, n) = totals.get();
+                totals.set((s + still_time, w + wind_time, n + iters));
+                wind_time.saturating_sub(still_time)
+            })
+        },
+    );
+    group.finish();
+    let (still_time, wind_time, pairs) = totals.get();
+    eprintln!(
+        "interleaved over {pairs} pairs (warm-up included): still water {:.3} s, 16 wind \
+         components {:.3} s per frame: +{:.1} %",
+        still_time.as_secs_f64() / pairs as f64,
+        wind_time.as_secs_f64() / pairs as f64,
+        100.0 * (wind_time.as_secs_f64() / still_time.as_secs_f64() - 1.0)
+    );
 }
 
 /// The waves' own stage of a 1080p `lake-wind` frame: planning and baking the near field's
