@@ -10,6 +10,7 @@
 //! renders side by side, gains.
 
 use crate::raster::gbuffer::{GBuffer, GSample, SurfaceKind};
+use rayon::prelude::*;
 
 /// One row's span: its pixels `first..end` are stored from `start` in the dense order.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -36,28 +37,30 @@ pub struct SpanRow<'a, T> {
 impl WaterSpans {
     /// The spans of the samples of `gbuffer` that see water.
     pub fn of_water(gbuffer: &GBuffer) -> WaterSpans {
-        let mut len = 0;
-        let rows = gbuffer
+        // Each row's first and last water pixel in parallel (the scan reads the whole
+        // G-buffer), then the rows' starts in the dense order.
+        let is_water = |g: &GSample| g.kind == SurfaceKind::Water;
+        let bounds: Vec<(u32, u32)> = gbuffer
             .samples
-            .chunks(gbuffer.width as usize)
-            .map(|row| {
-                let is_water = |g: &GSample| g.kind == SurfaceKind::Water;
-                let span = match (
-                    row.iter().position(is_water),
-                    row.iter().rposition(is_water),
-                ) {
-                    (Some(first), Some(last)) => RowSpan {
-                        start: len,
-                        first: first as u32,
-                        end: last as u32 + 1,
-                    },
-                    _ => RowSpan {
-                        start: len,
-                        first: 0,
-                        end: 0,
-                    },
+            .par_chunks(gbuffer.width as usize)
+            .map(|row| match row.iter().position(is_water) {
+                Some(first) => {
+                    let last = row.iter().rposition(is_water).unwrap_or(first);
+                    (first as u32, last as u32 + 1)
+                }
+                None => (0, 0),
+            })
+            .collect();
+        let mut len = 0;
+        let rows = bounds
+            .into_iter()
+            .map(|(first, end)| {
+                let span = RowSpan {
+                    start: len,
+                    first,
+                    end,
                 };
-                len += (span.end - span.first) as usize;
+                len += (end - first) as usize;
                 span
             })
             .collect();
