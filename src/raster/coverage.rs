@@ -5,7 +5,9 @@
 //! a TLB miss. The water's lookups into the mirrored view are scattered that way (each wave
 //! tilts its sample's reflected ray elsewhere), and most of them land on the sky. Asked
 //! first, this mask (260 KB at 1080p, within a core's L2) turns those away without touching
-//! the G-buffer.
+//! the G-buffer. In the mirrored pass, drawn means opaque: the mirrored scene has no water
+//! faces (`RasterScene::mirrored_about`) and is rendered without the water plane
+//! (`render::render_passes`).
 
 use super::gbuffer::VisSample;
 use rayon::prelude::*;

@@ -216,10 +216,10 @@ pub fn rough_reflection(
     };
     let across = normal.cross(along);
     let s = (0.5 * slope_variance.max(0.0)).sqrt();
-    let rule = rule_for(s, (1.0 - mu * mu).sqrt() / mu);
+    let sin_view = (1.0 - mu * mu).sqrt();
+    let rule = rule_for(s, sin_view / mu);
     // The facets of slopes (s t, ±s u): normals ∝ n − z₁ e₁ ∓ z₂ e₂, of one length, and
     // (e₂ ⟂ the camera's ray) at one angle to that ray, so of one Fresnel reflectance.
-    let sin_view = (1.0 - mu * mu).sqrt();
     let across_tilt = s * ACROSS_NODE;
     // 1/|n − z₁ e₁ ∓ z₂ e₂| and the cosine to the camera's ray of the pair at t = z₁/s.
     let pair = |t: f64| {
