@@ -170,44 +170,68 @@ fn waves(c: &mut Criterion) {
 
     // The budget's own measure: the still frame and the wind's rendered in turn, so that
     // the machine's drift between two benchmarks (on a shared machine, often more than the
-    // waves' cost) does not enter their ratio. Criterion's figure is the time the waves add
-    // to a frame; the ratio to the still frames of the same iterations is printed at the end.
+    // waves' cost) does not enter their ratio; the order alternates, so that drift within a
+    // pair cancels too. Criterion's figure is the time the waves add to a frame (clamped at
+    // zero per sample, as a Duration must be; the clamps are counted). The ratio to the
+    // still frames of the same, measured, samples is printed at the end.
     let still = prepare(&scene_named("lake.toml"), &settings).unwrap();
     let wind = prepare(&scene_named("lake-wind.toml"), &settings).unwrap();
-    let totals = std::cell::Cell::new((Duration::ZERO, Duration::ZERO, 0u64));
+    const SAMPLES: usize = 10;
+    let calls = std::cell::RefCell::new(Vec::<(Duration, Duration)>::new());
+    let pairs = std::cell::Cell::new(0u64);
+    let warmed = std::cell::Cell::new(false);
     let mut group = c.benchmark_group("waves 1920x1080, interleaved");
     group
-        .sample_size(10)
+        .sample_size(SAMPLES)
         .sampling_mode(SamplingMode::Flat)
         .measurement_time(Duration::from_secs(40));
     group.bench_function(
         "time 16 wind components add to a frame (4 samples per pixel)",
         |b| {
+            if !warmed.replace(true) {
+                // Once each, untimed: the process's one-off tables (the lobe's Gauss rules)
+                // are built before anything is timed.
+                black_box(render(&still, &settings, &|| {}));
+                black_box(render(&wind, &settings, &|| {}));
+            }
             b.iter_custom(|iters| {
                 let (mut still_time, mut wind_time) = (Duration::ZERO, Duration::ZERO);
+                let timed = |prepared, into: &mut Duration| {
+                    let start = Instant::now();
+                    black_box(render(prepared, &settings, &|| {}));
+                    *into += start.elapsed();
+                };
                 for _ in 0..iters {
-                    let start = Instant::now();
-                    black_box(render(&still, &settings, &|| {}));
-                    still_time += start.elapsed();
-                    let start = Instant::now();
-                    black_box(render(&wind, &settings, &|| {}));
-                    wind_time += start.elapsed();
+                    // Alternating over all calls' pairs: a call is often a single pair.
+                    pairs.set(pairs.get() + 1);
+                    if pairs.get().is_multiple_of(2) {
+                        timed(&still, &mut still_time);
+                        timed(&wind, &mut wind_time);
+                    } else {
+                        timed(&wind, &mut wind_time);
+                        timed(&still, &mut still_time);
+                    }
                 }
-                let (s, w, n) = totals.get();
-                totals.set((s + still_time, w + wind_time, n + iters));
+                calls.borrow_mut().push((still_time, wind_time));
                 wind_time.saturating_sub(still_time)
             })
         },
     );
     group.finish();
-    let (still_time, wind_time, pairs) = totals.get();
-    eprintln!(
-        "interleaved over {pairs} pairs (warm-up included): still water {:.3} s, 16 wind \
-         components {:.3} s per frame: +{:.1} %",
-        still_time.as_secs_f64() / pairs as f64,
-        wind_time.as_secs_f64() / pairs as f64,
-        100.0 * (wind_time.as_secs_f64() / still_time.as_secs_f64() - 1.0)
-    );
+    // Criterion's measured samples are its last calls (the earlier ones are its warm-up).
+    let calls = calls.into_inner();
+    let measured = &calls[calls.len().saturating_sub(SAMPLES)..];
+    let still_time: f64 = measured.iter().map(|c| c.0.as_secs_f64()).sum();
+    let wind_time: f64 = measured.iter().map(|c| c.1.as_secs_f64()).sum();
+    let clamped = measured.iter().filter(|c| c.1 < c.0).count();
+    if still_time > 0.0 {
+        eprintln!(
+            "interleaved, criterion's {} measured samples: still water {still_time:.3} s, 16 \
+             wind components {wind_time:.3} s in all: {:+.1} % ({clamped} samples clamped)",
+            measured.len(),
+            100.0 * (wind_time / still_time - 1.0)
+        );
+    }
 }
 
 /// The waves' own stage of a 1080p `lake-wind` frame: planning and baking the near field's
