@@ -5,6 +5,7 @@
 //! → `shade` (asking `optics` and `sky`) → `composite` → `output`.
 
 pub mod bathymetry;
+pub mod budget;
 pub mod camera;
 pub mod composite;
 pub mod depthmap;
@@ -13,6 +14,7 @@ pub mod geometry;
 pub mod layers;
 pub mod load;
 pub mod map;
+pub mod messages;
 pub mod montage;
 pub mod numeric;
 pub mod optics;

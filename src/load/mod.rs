@@ -18,6 +18,7 @@ mod error;
 pub mod geotiff;
 mod gltf;
 mod obj;
+pub mod paths;
 pub mod photo;
 pub mod picture;
 mod shoreline;
