@@ -33,11 +33,11 @@ pub struct MemoryBudget {
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error(
     "{what} would need {} of memory, but the run's memory budget is {}{}; \
-     raise it with {FLAG} SIZE (e.g. {FLAG} {})",
+     raise it with {FLAG} SIZE (e.g. {FLAG} {}GiB)",
     ByteSize(*.bytes),
     ByteSize(*.limit),
     in_use(*.used),
-    ByteSize(suggested(*.bytes, *.used))
+    suggested_gib(*.bytes, *.used)
 )]
 pub struct BudgetError {
     /// What was to be allocated: "the decoded photo site.jpg (16384 × 16384)", …
@@ -56,9 +56,9 @@ fn in_use(used: u64) -> String {
     }
 }
 
-/// A limit that would have let the charge through, rounded up to a whole GiB.
-fn suggested(bytes: u64, used: u64) -> u64 {
-    bytes.saturating_add(used).div_ceil(GIB).saturating_mul(GIB)
+/// A limit in whole GiB that would have let the charge through.
+fn suggested_gib(bytes: u64, used: u64) -> u64 {
+    bytes.saturating_add(used).div_ceil(GIB)
 }
 
 impl MemoryBudget {
@@ -139,8 +139,18 @@ impl MemoryBudget {
         })
     }
 
+    /// Gives back `bytes` of an earlier [`charge`](Self::charge) whose memory has been freed.
+    pub fn release_charge(&self, bytes: u64) {
+        self.release(bytes);
+    }
+
     fn release(&self, bytes: u64) {
-        self.used.fetch_sub(bytes, Ordering::Relaxed);
+        // Saturating: a release never takes the count below zero.
+        let _ = self
+            .used
+            .fetch_update(Ordering::Relaxed, Ordering::Relaxed, |u| {
+                Some(u.saturating_sub(bytes))
+            });
     }
 }
 
@@ -278,6 +288,9 @@ mod tests {
         assert_eq!((err.bytes, err.used, err.limit), (500, 600, 1000));
         let text = err.to_string();
         assert!(text.contains("the photo") && text.contains(FLAG), "{text}");
+        // The suggested flag value is one the flag accepts.
+        let suggestion = text.rsplit(' ').next().unwrap().trim_end_matches(')');
+        assert_eq!(parse_size(suggestion), Ok(GIB), "{text}");
         budget.charge(|| "b".into(), 400).unwrap();
         assert_eq!(budget.used(), 1000);
     }

@@ -3,13 +3,14 @@
 //! layers composited over it (`composite::montage`), with the exposure matched on a region
 //! when the scene asks. docs/montage.md is the user's guide.
 
+use crate::budget::{BudgetError, MemoryBudget};
 use crate::composite::mask::{Coverage, polygon_coverage};
 use crate::composite::montage::{
     DisplayMapping, ExposureFit, MontageImage, PhotoPixels, composite_montage, fit_exposure,
 };
 use crate::composite::tone::exposure_scale;
 use crate::layers::LayeredRender;
-use crate::load::photo::{Photo, PhotoError, read_photo};
+use crate::load::photo::{Photo, PhotoError, read_photo, read_photo_header};
 use crate::scene::{MeshRole, Output, PhotoSpec, RegionSpec, Scene};
 use std::path::PathBuf;
 
@@ -43,6 +44,15 @@ pub enum MontageError {
         width: u32,
         height: u32,
     },
+    #[error(
+        "{photo}: a montage is rendered at its photo's size, and this one's cannot be: {problem}"
+    )]
+    PhotoSize {
+        photo: PathBuf,
+        problem: crate::camera::CameraError,
+    },
+    #[error(transparent)]
+    Budget(BudgetError),
     #[error("{scene}: {field}: the exposure cannot be matched: {message}")]
     Exposure {
         scene: PathBuf,
@@ -63,9 +73,35 @@ pub struct MontageInputs {
     pub warnings: Vec<String>,
 }
 
+/// Bytes per pixel of the photo's linear-light copy the montage keeps.
+const LINEAR_BYTES_PER_PIXEL: u64 = 12;
+
 /// Reads the photo and its masks, and checks the scene's `[output]` size against the photo.
-pub fn load_montage_inputs(scene: &Scene, spec: &PhotoSpec) -> Result<MontageInputs, MontageError> {
-    let photo = read_photo(&spec.path)?;
+/// The photo's size is checked against what the renderer can draw from its header, before
+/// a pixel is decoded: a montage is rendered at the photo's size.
+pub fn load_montage_inputs(
+    scene: &Scene,
+    spec: &PhotoSpec,
+    budget: &MemoryBudget,
+) -> Result<MontageInputs, MontageError> {
+    let header = read_photo_header(&spec.path, budget)?;
+    let (width, height) = (header.width, header.height);
+    crate::camera::check_size(width, height).map_err(|problem| MontageError::PhotoSize {
+        photo: spec.path.clone(),
+        problem,
+    })?;
+    budget
+        .check(
+            || {
+                format!(
+                    "{}: a montage at the photo's size ({width} × {height})",
+                    spec.path.display()
+                )
+            },
+            u64::from(width) * u64::from(height) * crate::render::FRAME_BYTES_PER_PIXEL,
+        )
+        .map_err(MontageError::Budget)?;
+    let photo = read_photo(&spec.path, budget)?;
     for (key, given, actual) in [
         ("width", spec.output_width, photo.width),
         ("height", spec.output_height, photo.height),
@@ -84,12 +120,18 @@ pub fn load_montage_inputs(scene: &Scene, spec: &PhotoSpec) -> Result<MontageInp
     let mut warnings = photo.warnings.clone();
     let mut region = |r: &Option<RegionSpec>| {
         r.as_ref()
-            .map(|r| region_coverage(&photo, r, &mut warnings))
+            .map(|r| region_coverage(&photo, r, &mut warnings, budget))
             .transpose()
     };
     let water = region(&spec.water)?;
     let foreground = region(&spec.foreground)?;
     let exposure_region = region(&spec.exposure_match)?;
+    budget
+        .charge(
+            || format!("{}: the photo in linear light", spec.path.display()),
+            u64::from(photo.width) * u64::from(photo.height) * LINEAR_BYTES_PER_PIXEL,
+        )
+        .map_err(MontageError::Budget)?;
     Ok(MontageInputs {
         linear: photo.linear_rgb(),
         photo,
@@ -105,10 +147,25 @@ fn region_coverage(
     photo: &Photo,
     region: &RegionSpec,
     warnings: &mut Vec<String>,
+    budget: &MemoryBudget,
 ) -> Result<Coverage, MontageError> {
     let mut coverage = polygon_coverage(photo.width, photo.height, &region.polygons);
     if let Some(path) = &region.mask {
-        let mask = read_photo(path)?;
+        // The mask's size from its header first: a wrong-sized mask is refused undecoded.
+        let header = read_photo_header(path, budget)?;
+        let (mask_width, mask_height) = (header.width, header.height);
+        if (mask_width, mask_height) != (photo.width, photo.height) {
+            return Err(MontageError::MaskSize {
+                mask: path.clone(),
+                field: region.field.clone(),
+                mask_width,
+                mask_height,
+                photo: photo.path.clone(),
+                width: photo.width,
+                height: photo.height,
+            });
+        }
+        let mask = read_photo(path, budget)?;
         if (mask.width, mask.height) != (photo.width, photo.height) {
             return Err(MontageError::MaskSize {
                 mask: path.clone(),

@@ -3,6 +3,7 @@
 //! image. Composite and output are the caller's (the CLI's) next steps.
 
 use crate::bathymetry::{BathymetryError, BathymetryOptions, BottomIntersector, Tin, build_tin};
+use crate::budget::{BudgetError, MemoryBudget};
 use crate::camera::{CameraError, PinholeCamera};
 use crate::composite::HdrImage;
 use crate::geometry::{Material, Mesh, Model, ModelStats};
@@ -51,6 +52,8 @@ impl RenderSettings {
 
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
+    #[error(transparent)]
+    Budget(BudgetError),
     #[error(transparent)]
     Load(#[from] LoadError),
     #[error(transparent)]
@@ -174,9 +177,25 @@ impl PreparedScene {
     }
 }
 
+/// Bytes the renderer keeps per pixel of the frame it draws (G-buffer, visibility buffer,
+/// mirrored pass, accumulation, wave jets, the encoded output): measured as the slope of peak
+/// memory over frame size on `scenes/lake.toml` (212 B per pixel between 960×540 and
+/// 2880×1620, `/usr/bin/time -f %M`), rounded up for scenes with more layers.
+pub const FRAME_BYTES_PER_PIXEL: u64 = 256;
+
 /// Loads and places every mesh, builds the bathymetry and the waves, and sets up camera and
-/// lighting.
+/// lighting, under the machine's default memory budget.
 pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene, RenderError> {
+    prepare_with_budget(scene, settings, &MemoryBudget::for_machine())
+}
+
+/// [`prepare`], charging the frame's buffers and every input to `budget` before they are
+/// allocated: a frame or an input too large for it is refused, not attempted.
+pub fn prepare_with_budget(
+    scene: &Scene,
+    settings: &RenderSettings,
+    budget: &MemoryBudget,
+) -> Result<PreparedScene, RenderError> {
     let start = Instant::now();
     let camera_error = |source| RenderError::Camera {
         path: scene.source.clone(),
@@ -191,6 +210,20 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
     let camera = photo_camera
         .undistorted_cover(lens_warp::MARGIN_PX)
         .map_err(camera_error)?;
+    let (cover_width, cover_height) = (camera.width(), camera.height());
+    budget
+        .charge(
+            || {
+                format!(
+                    "{}: rendering a {} × {} frame",
+                    scene.source.display(),
+                    settings.width,
+                    settings.height
+                )
+            },
+            u64::from(cover_width) * u64::from(cover_height) * FRAME_BYTES_PER_PIXEL,
+        )
+        .map_err(RenderError::Budget)?;
     let mut models: Vec<Model> = Vec::with_capacity(scene.meshes.len());
     let mut warnings = Vec::new();
     if let crate::scene::CameraSpec::Calibrated(p) = &scene.camera
@@ -244,7 +277,7 @@ pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene
         .bottom
         .albedo_map
         .as_deref()
-        .map(load_albedo_map)
+        .map(|path| load_albedo_map(path, budget))
         .transpose()?;
     let proposed_triangles = proposed_triangle_ranges(scene, &models);
     let mut geometry = RasterScene::from_models(&models, &camera);

@@ -37,7 +37,8 @@ pub enum CameraError {
     #[error("image size {0}×{1} must be at least 1×1 and at most 16384×16384")]
     ImageSize(u32, u32),
     #[error(
-        "image size {0}×{1} exceeds {MAX_IMAGE_PIXELS} pixels (the renderer keeps about 100 bytes per pixel)"
+        "image size {0}×{1} has more than 8192 × 8192 = {MAX_IMAGE_PIXELS} pixels, the most one \
+         frame may have while the renderer keeps whole-frame buffers (about 210 bytes per pixel)"
     )]
     TooManyPixels(u32, u32),
     #[error("focal_px = {0} must be a positive finite number of pixels")]
@@ -85,7 +86,9 @@ pub struct PinholeCamera {
     height: u32,
 }
 
-fn check_size(width: u32, height: u32) -> Result<(), CameraError> {
+/// Whether the renderer can draw an image of this size: each side in [1, MAX_IMAGE_SIDE]
+/// and at most MAX_IMAGE_PIXELS pixels.
+pub fn check_size(width: u32, height: u32) -> Result<(), CameraError> {
     if width == 0 || height == 0 || width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
         return Err(CameraError::ImageSize(width, height));
     }

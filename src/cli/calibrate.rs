@@ -4,11 +4,12 @@
 //! (`[camera] file = "camera.toml"`). docs/calibration.md explains the method and the
 //! report.
 
+use aquatint::budget::MemoryBudget;
 use aquatint::camera::calibrate::{
     Calibration, CalibrationOptions, ControlPoint, FocalLength, Method, calibrate,
 };
 use aquatint::load::load_control_points;
-use aquatint::load::photo::{PhotoExif, photo_focal_px, read_photo};
+use aquatint::load::photo::{PhotoExif, photo_focal_px, read_photo_header};
 use aquatint::output::write_atomically;
 use clap::Args;
 use std::io::Write;
@@ -59,11 +60,12 @@ pub struct CalibrateArgs {
 /// side of the photo lay along the sensor's width. The photo's warnings (a non-sRGB profile,
 /// unreadable EXIF) are printed.
 fn photo_size_and_exif(path: &Path) -> anyhow::Result<((u32, u32), PhotoExif)> {
-    let photo = read_photo(path)?;
-    for warning in &photo.warnings {
+    // The header only: a calibration needs the size and the EXIF tags, not the pixels.
+    let header = read_photo_header(path, &MemoryBudget::for_machine())?;
+    for warning in &header.warnings {
         eprintln!("warning: {warning}");
     }
-    Ok(((photo.width, photo.height), photo.exif))
+    Ok(((header.width, header.height), header.exif))
 }
 
 pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {

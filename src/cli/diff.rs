@@ -2,7 +2,7 @@
 //! optionally writes a heat map, and answers with the exit code: 0 pass, 1 fail, 2 error.
 
 use aquatint::diff::{self, CompareOptions, Comparison, HeatmapScale};
-use aquatint::load::picture::{Encoding, read_picture};
+use aquatint::load::picture::{Encoding, read_picture_size, read_picture_within};
 use aquatint::output::png::write_png;
 use clap::{Args, ValueEnum};
 use serde_json::json;
@@ -55,6 +55,9 @@ pub struct DiffArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
+    /// Memory the comparison may use (e.g. 4GiB; default half of the machine's memory).
+    #[arg(long, value_name = "SIZE")]
+    memory_limit: Option<String>,
 }
 
 /// Full-scale value of the ΔE2000 heat map: a difference of 10 is clearly visible on any
@@ -76,11 +79,35 @@ pub fn run(args: DiffArgs) -> ExitCode {
 /// Compares, prints and writes the heat map; `Ok(pass)`.
 fn compare_and_report(args: &DiffArgs) -> anyhow::Result<bool> {
     check_arguments(args)?;
-    let a = read_picture(&args.reference)?;
-    let b = read_picture(&args.test)?;
+    let budget = crate::cli::memory_budget(args.memory_limit.as_deref())?;
+    // FLIP's filters have a work limit: known from the header, before anything is decoded.
+    let (width, height) = read_picture_size(&args.reference, &budget)?;
+    let flip_possible = diff::flip_fits(width, height, args.ppd);
+    if args.metric == Metric::Flip && !flip_possible {
+        anyhow::bail!(
+            "{}: FLIP cannot compare {width} × {height} pixels at {} pixels per degree (its \
+             filters are limited to 2^34 operations, about 28 million pixels at the default \
+             67.02); compare a crop, lower --ppd, or use --metric rmse|psnr|max|de2000",
+            args.reference.display(),
+            args.ppd
+        );
+    }
+    let a = read_picture_within(&args.reference, &budget)?;
+    let b = read_picture_within(&args.test, &budget)?;
+    // Only the metrics asked for: FLIP alone keeps several full-size planes.
+    let flip = matches!(args.metric, Metric::All | Metric::Flip) && flip_possible;
+    if args.metric == Metric::All && !flip_possible && !args.json {
+        eprintln!(
+            "note: FLIP is not computed: {width} × {height} pixels at {} pixels per degree is \
+             beyond its filters' limit (about 28 million pixels at the default 67.02)",
+            args.ppd
+        );
+    }
     let options = CompareOptions {
         pixel_tolerance: args.pixel_tolerance.unwrap_or(0.0),
         pixels_per_degree: args.ppd,
+        flip,
+        de2000: matches!(args.metric, Metric::All | Metric::De2000),
     };
     let comparison = diff::compare(&a, &b, &options)?;
     if a.bits_per_channel != b.bits_per_channel && !args.json {
@@ -230,12 +257,15 @@ fn metric_name(metric: Metric) -> &'static str {
 }
 
 fn heatmap(metric: Metric, c: &Comparison) -> aquatint::composite::DisplayImage {
+    let exact = (
+        &c.exact.per_pixel_max_abs,
+        HeatmapScale::UpTo(c.exact.max_abs as f32),
+    );
     let (values, scale) = match (metric, &c.de2000) {
         (Metric::De2000, Some((map, _))) => (map, HeatmapScale::UpTo(DE2000_HEATMAP_TOP)),
-        (Metric::Rmse | Metric::Psnr | Metric::Max, _) => (
-            &c.exact.per_pixel_max_abs,
-            HeatmapScale::UpTo(c.exact.max_abs as f32),
-        ),
+        (Metric::Rmse | Metric::Psnr | Metric::Max, _) => exact,
+        // `all` draws FLIP, or the exact differences where FLIP was beyond its limit.
+        _ if c.flip.is_empty() => exact,
         _ => (&c.flip, HeatmapScale::Unit),
     };
     diff::heatmap(c.width, c.height, values, scale)
@@ -266,7 +296,7 @@ fn print_text(args: &DiffArgs, c: &Comparison, verdict: &Verdict) {
             c.exact.max_abs, w.x, w.y
         );
     }
-    if show(Metric::Flip) {
+    if show(Metric::Flip) && !c.flip_mean.is_nan() {
         let kind = match c.encoding {
             Encoding::DisplaySrgb => "LDR",
             Encoding::LinearLight => "HDR",
@@ -321,7 +351,7 @@ fn to_json(args: &DiffArgs, c: &Comparison, verdict: &Verdict) -> serde_json::Va
         "psnr_db": c.exact.psnr_db,
         "psnr_peak": c.exact.peak,
         "max_abs": c.exact.max_abs,
-        "flip_mean": c.flip_mean,
+        "flip_mean": (!c.flip_mean.is_nan()).then_some(c.flip_mean),
         "de2000_mean": de.map(|s| s.mean),
         "de2000_p95": de.map(|s| s.p95),
         "de2000_max": de.map(|s| s.max),

@@ -41,6 +41,17 @@ enum Command {
     Calibrate(Box<calibrate::CalibrateArgs>),
 }
 
+/// The run's memory budget: `--memory-limit SIZE` when given, else half of the machine's
+/// memory (`budget::MemoryBudget::for_machine`).
+pub fn memory_budget(flag: Option<&str>) -> anyhow::Result<aquatint::budget::MemoryBudget> {
+    match flag {
+        None => Ok(aquatint::budget::MemoryBudget::for_machine()),
+        Some(text) => aquatint::budget::parse_size(text)
+            .map(aquatint::budget::MemoryBudget::new)
+            .map_err(|e| anyhow::anyhow!("--memory-limit {e}")),
+    }
+}
+
 /// Parses the command line, runs the command, and maps failure to exit code 1 (clap itself
 /// exits with 2 on a usage error; `diff` uses 1 for "the images differ" and 2 for errors).
 pub fn main() -> ExitCode {

@@ -6,7 +6,7 @@ use super::render_outputs::{
 use aquatint::montage::without_proposed;
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
-use aquatint::render::{PreparedScene, RenderSettings, prepare, water_census};
+use aquatint::render::{PreparedScene, RenderSettings, prepare_with_budget, water_census};
 use aquatint::scene::{WaterMode, load_scene};
 use aquatint::waves::near_field::{COST_MODEL, NearFieldPlan};
 use clap::Args;
@@ -41,6 +41,11 @@ pub struct RenderArgs {
     /// Worker threads (default: all cores). The image does not depend on it.
     #[arg(long)]
     threads: Option<usize>,
+    /// Memory the run may use (e.g. 8GiB, 512M; default half of the machine's memory). Every
+    /// input and the frame's buffers are charged before they are allocated; what would exceed
+    /// it is refused with an error naming it.
+    #[arg(long, value_name = "SIZE")]
+    memory_limit: Option<String>,
     /// No progress bar, no summary, no warnings.
     #[arg(long)]
     quiet: bool,
@@ -134,7 +139,8 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         settings.height = check_side("--height", h)?;
     }
     // A montage is rendered at the photo's size.
-    let photo = read_scene_photo(&scene, args.width, args.height)?;
+    let budget = crate::cli::memory_budget(args.memory_limit.as_deref())?;
+    let photo = read_scene_photo(&scene, args.width, args.height, &budget)?;
     if let Some(p) = &photo {
         (settings.width, settings.height) = (p.photo.width, p.photo.height);
     }
@@ -185,14 +191,14 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     }
     let pool = pool.build()?;
 
-    let mut prepared = pool.install(|| prepare(&scene, &settings))?;
+    let mut prepared = pool.install(|| prepare_with_budget(&scene, &settings, &budget))?;
     prepared.near_field_grid = args.wave_grid == WaveGrid::Auto;
     prepared.sky_through_lobe = args.sky_reflection == SkyReflection::Lobe;
     // Differential water needs the site as it is: the same scene without the proposed meshes.
     let mut baseline = match scene.photo.as_ref().map(|p| p.water_mode) {
-        Some(WaterMode::Differential) => {
-            Some(pool.install(|| prepare(&without_proposed(&scene), &settings))?)
-        }
+        Some(WaterMode::Differential) => Some(
+            pool.install(|| prepare_with_budget(&without_proposed(&scene), &settings, &budget))?,
+        ),
         _ => None,
     };
     // Both renders of differential water bake the same near-field grid: the site's.

@@ -1,6 +1,7 @@
 //! What `aquatint render` writes for one frame: the image (PNG, the montage over the photo,
 //! or EXR with G-buffer channels), its JSON sidecar, and the before/after page.
 
+use aquatint::budget::MemoryBudget;
 use aquatint::composite::tone::{to_display, to_display_16bit};
 use aquatint::layers::render_layers;
 use aquatint::montage::{MontageInputs, load_montage_inputs, make_montage};
@@ -29,11 +30,12 @@ pub fn read_scene_photo(
     scene: &Scene,
     width_flag: Option<u32>,
     height_flag: Option<u32>,
+    budget: &MemoryBudget,
 ) -> anyhow::Result<Option<MontageInputs>> {
     let Some(spec) = &scene.photo else {
         return Ok(None);
     };
-    let inputs = load_montage_inputs(scene, spec)?;
+    let inputs = load_montage_inputs(scene, spec, budget)?;
     for (flag, given, actual) in [
         ("--width", width_flag, inputs.photo.width),
         ("--height", height_flag, inputs.photo.height),

@@ -7,6 +7,25 @@ use super::DiffError;
 use crate::load::picture::{Encoding, Picture};
 use flip_rs::{HdrOptions, RgbImage};
 
+/// Whether `flip-rs` will compare images of `width × height` pixels at `pixels_per_degree`:
+/// it refuses more than 2^34 weighted channel additions per evaluation, counted as
+/// pixels × (16 · spatial taps + 14 · feature taps) (flip-rs 0.1.2, `filters.rs`). Checked
+/// from the images' headers, before either is decoded. At the default 67.02 ppd that is
+/// about 28.5 million pixels.
+pub fn flip_fits(width: u32, height: u32, pixels_per_degree: f32) -> bool {
+    let ppd = f64::from(pixels_per_degree);
+    if !ppd.is_finite() || ppd <= 0.0 {
+        return false;
+    }
+    let radius = (3.0 * (0.04 / (2.0 * std::f64::consts::PI.powi(2))).sqrt() * ppd).ceil();
+    let feature_radius = (3.0 * 0.5 * 0.082 * ppd).ceil();
+    if radius.max(feature_radius) > 4096.0 {
+        return false;
+    }
+    let taps = 16.0 * (2.0 * radius + 1.0) + 14.0 * (2.0 * feature_radius + 1.0);
+    f64::from(width) * f64::from(height) * taps <= (1u64 << 34) as f64
+}
+
 /// FLIP per pixel of `b` against the reference `a`, and its mean.
 pub fn flip_map(
     a: &Picture,
@@ -49,6 +68,25 @@ pub fn flip_map(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_work_limit_matches_flip_rs() {
+        // About 28.5 Mpixel at the default viewing condition.
+        assert!(flip_fits(5000, 5000, 67.02));
+        assert!(!flip_fits(6000, 6000, 67.02));
+        assert!(!flip_fits(8192, 8192, 67.02));
+        // Where we say no, flip-rs says no too, before allocating its maps (a huge PPD makes
+        // the limit bite on a small image).
+        let (w, h, ppd) = (800, 800, 4000.0);
+        assert!(!flip_fits(w, h, ppd));
+        let img = RgbImage::new(w as usize, h as usize, vec![0.5; (w * h * 3) as usize]).unwrap();
+        let err = flip_rs::ldr_flip(&img, &img, ppd).unwrap_err();
+        assert!(err.to_string().contains("filter-work"), "{err}");
+        // And where we say yes on a small image, it runs.
+        assert!(flip_fits(16, 16, 67.02));
+        let small = RgbImage::new(16, 16, vec![0.5; 16 * 16 * 3]).unwrap();
+        assert!(flip_rs::ldr_flip(&small, &small, 67.02).is_ok());
+    }
 
     fn linear(value: f32) -> Picture {
         Picture {

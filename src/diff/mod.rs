@@ -15,7 +15,7 @@ mod heatmap;
 
 pub use colour_difference::{De2000Summary, de2000_map};
 pub use exact::{ExactMetrics, WorstPixel, exact_metrics};
-pub use flip::flip_map;
+pub use flip::{flip_fits, flip_map};
 pub use heatmap::{HeatmapScale, heatmap};
 
 use crate::load::picture::{Encoding, Picture};
@@ -54,6 +54,11 @@ pub struct CompareOptions {
     pub pixel_tolerance: f64,
     /// FLIP's viewing condition.
     pub pixels_per_degree: f32,
+    /// Whether to compute FLIP (its map costs several full-size f32 planes); when false,
+    /// `flip` is empty and `flip_mean` NaN.
+    pub flip: bool,
+    /// Whether to compute ΔE2000 (display images only).
+    pub de2000: bool,
 }
 
 impl Default for CompareOptions {
@@ -61,6 +66,8 @@ impl Default for CompareOptions {
         CompareOptions {
             pixel_tolerance: 0.0,
             pixels_per_degree: DEFAULT_PIXELS_PER_DEGREE,
+            flip: true,
+            de2000: true,
         }
     }
 }
@@ -73,11 +80,13 @@ pub struct Comparison {
     pub height: u32,
     pub encoding: Encoding,
     pub exact: ExactMetrics,
-    /// FLIP per pixel, in [0, 1] (LDR-FLIP for display images, HDR-FLIP for linear light).
+    /// FLIP per pixel, in [0, 1] (LDR-FLIP for display images, HDR-FLIP for linear light);
+    /// empty when not asked for.
     pub flip: Vec<f32>,
-    /// Mean of `flip`, pooled as NVIDIA's tool does (f32, row-major).
+    /// Mean of `flip`, pooled as NVIDIA's tool does (f32, row-major); NaN when not asked for.
     pub flip_mean: f64,
-    /// ΔE2000 per pixel and its statistics; `None` for linear-light images.
+    /// ΔE2000 per pixel and its statistics; `None` for linear-light images and when not
+    /// asked for.
     pub de2000: Option<(Vec<f32>, De2000Summary)>,
 }
 
@@ -102,10 +111,14 @@ pub fn compare(
         });
     }
     let exact = exact_metrics(a, b, options.pixel_tolerance);
-    let (flip, flip_mean) = flip_map(a, b, options.pixels_per_degree)?;
+    let (flip, flip_mean) = if options.flip {
+        flip_map(a, b, options.pixels_per_degree)?
+    } else {
+        (Vec::new(), f64::NAN)
+    };
     let de2000 = match a.encoding {
-        Encoding::DisplaySrgb => Some(de2000_map(a, b)),
-        Encoding::LinearLight => None,
+        Encoding::DisplaySrgb if options.de2000 => Some(de2000_map(a, b)),
+        _ => None,
     };
     Ok(Comparison {
         width: a.width,
@@ -181,6 +194,20 @@ mod tests {
         assert_eq!(c.flip_mean, 0.0);
         let (_, de) = c.de2000.unwrap();
         assert_eq!((de.mean, de.p95, de.max), (0.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn metrics_not_asked_for_are_not_computed() {
+        let a = picture(4, 4, Encoding::DisplaySrgb, 0.5);
+        let b = picture(4, 4, Encoding::DisplaySrgb, 0.6);
+        let options = CompareOptions {
+            flip: false,
+            de2000: false,
+            ..CompareOptions::default()
+        };
+        let c = compare(&a, &b, &options).unwrap();
+        assert!(c.flip.is_empty() && c.flip_mean.is_nan() && c.de2000.is_none());
+        assert!((c.exact.max_abs - 0.1).abs() < 1e-6);
     }
 
     #[test]

@@ -5,6 +5,8 @@
 //! once here.
 
 use super::survey_error::SurveyLoadError;
+use super::{image_guard, paths};
+use crate::budget::MemoryBudget;
 use glam::DVec2;
 use std::path::{Path, PathBuf};
 
@@ -49,7 +51,7 @@ impl AlbedoMap {
 }
 
 /// Reads the image and its world file.
-pub fn load_albedo_map(path: &Path) -> Result<AlbedoMap, SurveyLoadError> {
+pub fn load_albedo_map(path: &Path, budget: &MemoryBudget) -> Result<AlbedoMap, SurveyLoadError> {
     let extension = path
         .extension()
         .and_then(|e| e.to_str())
@@ -81,29 +83,33 @@ pub fn load_albedo_map(path: &Path) -> Result<AlbedoMap, SurveyLoadError> {
             ),
         })?;
     let (first_centre_m, pixel_m) = read_world_file(&world_path)?;
-    let bytes = std::fs::read(path).map_err(|source| SurveyLoadError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
     let grid = |problem: String| SurveyLoadError::Grid {
         path: path.to_owned(),
         problem,
     };
-    let mut reader = image::ImageReader::new(std::io::Cursor::new(&bytes))
-        .with_guessed_format()
-        .map_err(|e| grid(format!("cannot read the image: {e}")))?;
-    let mut limits = image::Limits::default();
-    limits.max_alloc = Some(MAX_ALBEDO_PIXELS * 16);
-    reader.limits(limits);
-    let decoded = reader
-        .decode()
-        .map_err(|e| grid(format!("cannot decode the image: {e}")))?;
+    let input = paths::Input::named("the bottom albedo map", paths::limits::IMAGE);
+    let bytes = paths::read_input(path, &input, budget)
+        .map_err(|e| grid(without_path(path, e.to_string())))?;
+    let guard = |e: image_guard::ImageGuardError| grid(without_path(path, e.to_string()));
+    let probe = image_guard::probe(
+        path,
+        &bytes,
+        &[image::ImageFormat::Png, image::ImageFormat::Jpeg],
+        "a PNG or JPEG image",
+    )
+    .map_err(guard)?;
+    let limits = image_guard::ImageLimits {
+        max_side: u32::MAX,
+        max_pixels: MAX_ALBEDO_PIXELS,
+    };
+    // The RGB f32 copy and the linear texels, 12 bytes each per pixel.
+    probe
+        .admit(path, "albedo map", &limits, 24, budget)
+        .map_err(guard)?;
+    let decoded = image_guard::decode(path, &bytes, &probe, "albedo map")
+        .map_err(guard)?
+        .image;
     let (width, height) = (decoded.width() as usize, decoded.height() as usize);
-    if width == 0 || height == 0 || (width * height) as u64 > MAX_ALBEDO_PIXELS {
-        return Err(grid(format!(
-            "{width} × {height} pixels: must have 1 to {MAX_ALBEDO_PIXELS} pixels"
-        )));
-    }
     let rgb = decoded.to_rgb32f();
     let texels = rgb
         .pixels()
@@ -119,13 +125,25 @@ pub fn load_albedo_map(path: &Path) -> Result<AlbedoMap, SurveyLoadError> {
     })
 }
 
+/// A message without the path it starts with (the grid error prints the path itself).
+fn without_path(path: &Path, text: String) -> String {
+    let prefix = format!("{}: ", path.display());
+    text.strip_prefix(&prefix)
+        .map(str::to_owned)
+        .unwrap_or(text)
+}
+
 /// The six numbers of a world file: A (pixel width), D, B (rotations), E (pixel height,
 /// negative for north-up), C, F (centre of the upper-left pixel). Rotated images are refused.
 fn read_world_file(path: &Path) -> Result<(DVec2, DVec2), SurveyLoadError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SurveyLoadError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
+    // Six numbers: anything past a few kilobytes is not a world file.
+    const MAX_WORLD_FILE_BYTES: u64 = 64 << 10;
+    let input = paths::Input::named("the world file", MAX_WORLD_FILE_BYTES);
+    let text = paths::read_input_text(path, &input, &MemoryBudget::new(MAX_WORLD_FILE_BYTES))
+        .map_err(|e| SurveyLoadError::Grid {
+            path: path.to_owned(),
+            problem: without_path(path, e.to_string()),
+        })?;
     let mut numbers = Vec::with_capacity(6);
     for (index, line) in text.lines().enumerate() {
         let line = line.trim();

@@ -17,6 +17,7 @@ mod delimited;
 mod error;
 pub mod geotiff;
 mod gltf;
+pub mod image_guard;
 mod obj;
 pub mod paths;
 pub mod photo;

@@ -20,8 +20,10 @@
 //! * **EXIF** (kamadak-exif) is only a first guess at the camera: digital zoom, cropping and
 //!   resizing invalidate its focal length tags (docs/montage.md).
 
+use super::{image_guard, paths};
+use crate::budget::{BudgetError, MemoryBudget};
 use exif::{In, Tag, Value};
-use image::{DynamicImage, ImageDecoder, ImageFormat, ImageReader, Limits};
+use image::{DynamicImage, ImageDecoder, ImageFormat, ImageReader};
 use std::panic::{self, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 
@@ -153,6 +155,14 @@ pub enum PhotoError {
     },
     #[error("{path}: the photo has zero width or height")]
     Empty { path: PathBuf },
+    #[error(transparent)]
+    Input(paths::InputError),
+    #[error("{path}: {source}")]
+    Budget {
+        path: PathBuf,
+        #[source]
+        source: BudgetError,
+    },
     #[error(
         "{path}: the photo has floating-point samples; a montage needs integer codes (8 or 16 bits)"
     )]
@@ -161,29 +171,91 @@ pub enum PhotoError {
     Decode { path: PathBuf, message: String },
 }
 
-/// Reads the photo at `path` under the default limits.
-pub fn read_photo(path: &Path) -> Result<Photo, PhotoError> {
-    read_photo_with_limits(path, &PhotoLimits::default())
+/// Reads the photo at `path` under the default limits, charging `budget`.
+pub fn read_photo(path: &Path, budget: &MemoryBudget) -> Result<Photo, PhotoError> {
+    read_photo_with_limits(path, &PhotoLimits::default(), budget)
 }
 
 /// Reads the photo at `path` (format from its bytes, not its name), oriented.
-pub fn read_photo_with_limits(path: &Path, limits: &PhotoLimits) -> Result<Photo, PhotoError> {
-    let io = |source| PhotoError::Io {
-        path: path.to_owned(),
-        source,
-    };
-    // A compressed file is smaller than its pixels, so a file over the budget would decode
-    // over it too; refuse it before reading it into memory.
-    let size = std::fs::metadata(path).map_err(io)?.len();
-    if size > limits.max_decoded_bytes {
-        return Err(PhotoError::OverBudget {
+pub fn read_photo_with_limits(
+    path: &Path,
+    limits: &PhotoLimits,
+    budget: &MemoryBudget,
+) -> Result<Photo, PhotoError> {
+    // A compressed file is smaller than its pixels, so a file over the per-photo limit would
+    // decode over it too; refuse it before reading it into memory.
+    let bytes = read_photo_file(path, limits, budget)?;
+    read_photo_bytes(path, bytes, limits, budget)
+}
+
+fn read_photo_file(
+    path: &Path,
+    limits: &PhotoLimits,
+    budget: &MemoryBudget,
+) -> Result<Vec<u8>, PhotoError> {
+    let input = paths::Input::named("the photo", limits.max_decoded_bytes);
+    paths::read_input(path, &input, budget).map_err(|e| match e {
+        paths::InputError::TooLarge { size, limit, .. } => PhotoError::OverBudget {
             path: path.to_owned(),
             bytes: size,
-            budget: limits.max_decoded_bytes,
-        });
+            budget: limit,
+        },
+        e => PhotoError::Input(e),
+    })
+}
+
+/// What a photo's header says: its size after the EXIF orientation, and its EXIF tags.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PhotoHeader {
+    pub width: u32,
+    pub height: u32,
+    pub exif: PhotoExif,
+    /// A damaged EXIF block, each naming the file.
+    pub warnings: Vec<String>,
+}
+
+/// The photo's oriented size and EXIF tags, from its header: no pixel is decoded, so a
+/// calibration never pays for the pixels it does not look at.
+pub fn read_photo_header(path: &Path, budget: &MemoryBudget) -> Result<PhotoHeader, PhotoError> {
+    let limits = PhotoLimits::default();
+    let bytes = read_photo_file(path, &limits, budget)?;
+    let probe = probe_photo(path, &bytes, &limits)?;
+    let mut warnings = Vec::new();
+    let raw_exif = match probe.format {
+        ImageFormat::Tiff => Some(bytes.clone()),
+        _ => {
+            let reader = ImageReader::with_format(std::io::Cursor::new(&bytes[..]), probe.format);
+            let exif = panic::catch_unwind(AssertUnwindSafe(|| {
+                reader
+                    .into_decoder()
+                    .ok()
+                    .and_then(|mut d| d.exif_metadata().ok().flatten())
+            }));
+            exif.ok().flatten()
+        }
+    };
+    let mut exif = PhotoExif {
+        orientation: 0,
+        ..Default::default()
+    };
+    if let Some(raw) = raw_exif {
+        read_exif_into(path, probe.format, None, raw, &mut exif, &mut warnings);
     }
-    let bytes = std::fs::read(path).map_err(io)?;
-    read_photo_bytes(path, bytes, limits)
+    if exif.orientation == 0 {
+        exif.orientation = 1;
+    }
+    let orientation = exif.orientation;
+    let (width, height) = if (5..=8).contains(&orientation) {
+        (probe.height, probe.width)
+    } else {
+        (probe.width, probe.height)
+    };
+    Ok(PhotoHeader {
+        width,
+        height,
+        exif,
+        warnings,
+    })
 }
 
 /// Decodes a photo held in memory; `path` only names it in errors and warnings.
@@ -191,8 +263,9 @@ pub fn read_photo_bytes(
     path: &Path,
     bytes: Vec<u8>,
     limits: &PhotoLimits,
+    budget: &MemoryBudget,
 ) -> Result<Photo, PhotoError> {
-    let guarded = panic::catch_unwind(AssertUnwindSafe(|| decode(path, bytes, limits)));
+    let guarded = panic::catch_unwind(AssertUnwindSafe(|| decode(path, bytes, limits, budget)));
     guarded.map_err(|payload| PhotoError::Decode {
         path: path.to_owned(),
         message: format!(
@@ -202,76 +275,108 @@ pub fn read_photo_bytes(
     })?
 }
 
-fn decode(path: &Path, bytes: Vec<u8>, limits: &PhotoLimits) -> Result<Photo, PhotoError> {
-    let failed = |e: image::ImageError| PhotoError::Decode {
-        path: path.to_owned(),
-        message: e.to_string(),
-    };
-    let mut reader = ImageReader::new(std::io::Cursor::new(&bytes[..]))
-        .with_guessed_format()
-        .map_err(|source| PhotoError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-    let format = match reader.format() {
-        Some(f @ (ImageFormat::Jpeg | ImageFormat::Png | ImageFormat::Tiff)) => f,
-        _ => {
-            return Err(PhotoError::UnsupportedFormat {
-                path: path.to_owned(),
-            });
-        }
-    };
-    let mut image_limits = Limits::default();
-    image_limits.max_image_width = Some(limits.max_side);
-    image_limits.max_image_height = Some(limits.max_side);
-    image_limits.max_alloc = Some(limits.max_decoded_bytes);
-    reader.limits(image_limits);
-    let mut decoder = reader.into_decoder().map_err(|e| match e {
-        image::ImageError::Limits(_) => too_large_from_header(path, &bytes, limits),
-        e => failed(e),
-    })?;
-    let (width, height) = decoder.dimensions();
-    if width == 0 || height == 0 {
+/// The header of a photo, checked against the limits: no pixel decoded yet.
+fn probe_photo(
+    path: &Path,
+    bytes: &[u8],
+    limits: &PhotoLimits,
+) -> Result<image_guard::Probe, PhotoError> {
+    let probe = image_guard::probe(
+        path,
+        bytes,
+        &[ImageFormat::Jpeg, ImageFormat::Png, ImageFormat::Tiff],
+        "a JPEG, PNG or TIFF photo",
+    )
+    .map_err(|e| guard_error(path, e))?;
+    if probe.width == 0 || probe.height == 0 {
         return Err(PhotoError::Empty {
             path: path.to_owned(),
         });
     }
-    if width > limits.max_side || height > limits.max_side {
+    if probe.width > limits.max_side || probe.height > limits.max_side {
         return Err(PhotoError::TooLarge {
             path: path.to_owned(),
-            width,
-            height,
+            width: probe.width,
+            height: probe.height,
             max_side: limits.max_side,
         });
     }
-    // `from_decoder` does not check `max_alloc` (image-rs/image#3081): check it here.
-    let decoded_bytes = decoder.total_bytes();
-    if decoded_bytes > limits.max_decoded_bytes {
+    if probe.decoded_bytes > limits.max_decoded_bytes {
         return Err(PhotoError::OverBudget {
             path: path.to_owned(),
-            bytes: decoded_bytes,
+            bytes: probe.decoded_bytes,
             budget: limits.max_decoded_bytes,
         });
     }
-    let mut warnings = Vec::new();
-    let orientation = decoder.orientation().map_err(failed)?;
-    let icc = decoder.icc_profile().unwrap_or(None);
+    Ok(probe)
+}
+
+fn guard_error(path: &Path, e: image_guard::ImageGuardError) -> PhotoError {
+    use image_guard::ImageGuardError as G;
+    match e {
+        G::UnsupportedFormat { .. } => PhotoError::UnsupportedFormat {
+            path: path.to_owned(),
+        },
+        G::Empty { .. } => PhotoError::Empty {
+            path: path.to_owned(),
+        },
+        G::Budget { source, .. } => PhotoError::Budget {
+            path: path.to_owned(),
+            source,
+        },
+        G::TooLarge { width, height, .. } => PhotoError::TooLarge {
+            path: path.to_owned(),
+            width,
+            height,
+            max_side: crate::camera::MAX_IMAGE_SIDE,
+        },
+        G::Decode { message, .. } => PhotoError::Decode {
+            path: path.to_owned(),
+            message,
+        },
+    }
+}
+
+/// Bytes per pixel the photo keeps after decoding: three 16-bit codes.
+const CODE_BYTES_PER_PIXEL: u64 = 6;
+
+fn decode(
+    path: &Path,
+    bytes: Vec<u8>,
+    limits: &PhotoLimits,
+    budget: &MemoryBudget,
+) -> Result<Photo, PhotoError> {
+    let probe = probe_photo(path, &bytes, limits)?;
+    // The decoder's buffer and the codes kept: charged before any pixel is decoded.
+    probe
+        .admit(
+            path,
+            "photo",
+            &image_guard::ImageLimits {
+                max_side: limits.max_side,
+                max_pixels: u64::MAX,
+            },
+            CODE_BYTES_PER_PIXEL,
+            budget,
+        )
+        .map_err(|e| guard_error(path, e))?;
+    let decoded =
+        image_guard::decode(path, &bytes, &probe, "photo").map_err(|e| guard_error(path, e))?;
+    let mut warnings = decoded.warnings;
+    let orientation = decoded.orientation;
+    let icc = decoded.icc_profile;
     if let Some(warning) = icc.as_deref().and_then(icc_warning) {
         warnings.push(format!("{}: {warning}", path.display()));
     }
+    let mut image = decoded.image;
+    image.apply_orientation(orientation);
     // The TIFF decoder does not hand out its EXIF block, but a TIFF file *is* a TIFF
     // structure that kamadak-exif reads whole.
-    let raw_exif = match format {
-        ImageFormat::Tiff => None,
-        _ => decoder.exif_metadata().unwrap_or(None),
-    };
-    let mut image = DynamicImage::from_decoder(decoder).map_err(failed)?;
-    image.apply_orientation(orientation);
-    let raw_exif = match format {
+    let raw_exif = match probe.format {
         ImageFormat::Tiff => Some(bytes),
         _ => {
             drop(bytes);
-            raw_exif
+            decoded.exif
         }
     };
     let mut exif = PhotoExif {
@@ -279,36 +384,14 @@ fn decode(path: &Path, bytes: Vec<u8>, limits: &PhotoLimits) -> Result<Photo, Ph
         ..Default::default()
     };
     if let Some(raw) = raw_exif {
-        match read_exif_tags(raw) {
-            Ok((tags, damage)) => {
-                exif.focal_mm = tags.focal_mm;
-                exif.focal_35mm_mm = tags.focal_35mm_mm;
-                exif.capture_time = tags.capture_time;
-                // A TIFF's own structure is read as EXIF too; its damage is the decoder's
-                // business, not a word about EXIF.
-                if let Some(damage) = damage.filter(|_| format != ImageFormat::Tiff) {
-                    warnings.push(format!(
-                        "{}: the EXIF block is damaged ({damage}); only the tags before the \
-                         damage are used",
-                        path.display()
-                    ));
-                }
-                if tags.colour_space_uncalibrated && icc.is_none() {
-                    warnings.push(format!(
-                        "{}: EXIF ColorSpace says \"uncalibrated\" (often Adobe RGB) and no ICC \
-                         profile is embedded; the photo is read as sRGB",
-                        path.display()
-                    ));
-                }
-            }
-            // A TIFF without EXIF tags is normal; an unreadable EXIF block elsewhere is
-            // worth a word, since the focal length was expected from it.
-            Err(_) if format == ImageFormat::Tiff => {}
-            Err(e) => warnings.push(format!(
-                "{}: the EXIF block cannot be read ({e}); no focal length or capture time from it",
-                path.display()
-            )),
-        }
+        read_exif_into(
+            path,
+            probe.format,
+            Some(icc.is_some()),
+            raw,
+            &mut exif,
+            &mut warnings,
+        );
     }
     let (width, height) = (image.width(), image.height());
     let (bits_per_channel, codes, transparent) = codes_of(path, image)?;
@@ -329,6 +412,61 @@ fn decode(path: &Path, bytes: Vec<u8>, limits: &PhotoLimits) -> Result<Photo, Ph
     })
 }
 
+/// Reads the EXIF tags into `exif`, with a warning for a damaged or unreadable block.
+/// `has_icc` is whether the photo embeds an ICC profile (`None`: not known, from a header
+/// read), for the "uncalibrated colour space" hint. When the block carries an orientation
+/// and `exif.orientation` is still unset (a header read), it is taken from the block.
+fn read_exif_into(
+    path: &Path,
+    format: ImageFormat,
+    has_icc: Option<bool>,
+    raw: Vec<u8>,
+    exif: &mut PhotoExif,
+    warnings: &mut Vec<String>,
+) {
+    let guarded = panic::catch_unwind(AssertUnwindSafe(|| read_exif_tags(raw)));
+    let Ok(result) = guarded else {
+        warnings.push(format!(
+            "{}: the EXIF block cannot be read (the parser failed); no focal length or capture time from it",
+            path.display()
+        ));
+        return;
+    };
+    match result {
+        Ok((tags, damage)) => {
+            exif.focal_mm = tags.focal_mm;
+            exif.focal_35mm_mm = tags.focal_35mm_mm;
+            exif.capture_time = tags.capture_time;
+            if exif.orientation == 0 {
+                exif.orientation = tags.orientation.unwrap_or(1);
+            }
+            // A TIFF's own structure is read as EXIF too; its damage is the decoder's
+            // business, not a word about EXIF.
+            if let Some(damage) = damage.filter(|_| format != ImageFormat::Tiff) {
+                warnings.push(format!(
+                    "{}: the EXIF block is damaged ({damage}); only the tags before the \
+                     damage are used",
+                    path.display()
+                ));
+            }
+            if tags.colour_space_uncalibrated && has_icc == Some(false) {
+                warnings.push(format!(
+                    "{}: EXIF ColorSpace says \"uncalibrated\" (often Adobe RGB) and no ICC \
+                     profile is embedded; the photo is read as sRGB",
+                    path.display()
+                ));
+            }
+        }
+        // A TIFF without EXIF tags is normal; an unreadable EXIF block elsewhere is
+        // worth a word, since the focal length was expected from it.
+        Err(_) if format == ImageFormat::Tiff => {}
+        Err(e) => warnings.push(format!(
+            "{}: the EXIF block cannot be read ({e}); no focal length or capture time from it",
+            path.display()
+        )),
+    }
+}
+
 /// Of an oriented `width × height` photo, the side that lay along the sensor's width: the
 /// orientations 5–8 turn the image by a quarter turn.
 fn side_along_sensor_width(width: u32, height: u32, orientation: u8) -> u32 {
@@ -336,33 +474,6 @@ fn side_along_sensor_width(width: u32, height: u32, orientation: u8) -> u32 {
         height
     } else {
         width
-    }
-}
-
-/// The error for `image`'s own limits firing: `TooLarge` when a side is over the limit
-/// (the header's size is read again, since the limit error does not carry it), else the
-/// decoder's memory budget.
-fn too_large_from_header(path: &Path, bytes: &[u8], limits: &PhotoLimits) -> PhotoError {
-    let size = ImageReader::new(std::io::Cursor::new(bytes))
-        .with_guessed_format()
-        .ok()
-        .and_then(|r| r.into_dimensions().ok());
-    match size {
-        Some((width, height)) if width > limits.max_side || height > limits.max_side => {
-            PhotoError::TooLarge {
-                path: path.to_owned(),
-                width,
-                height,
-                max_side: limits.max_side,
-            }
-        }
-        _ => PhotoError::Decode {
-            path: path.to_owned(),
-            message: format!(
-                "the decoder would need more than the memory budget of {} bytes",
-                limits.max_decoded_bytes
-            ),
-        },
     }
 }
 
@@ -406,6 +517,8 @@ struct ExifTags {
     focal_35mm_mm: Option<f64>,
     capture_time: Option<CaptureTime>,
     colour_space_uncalibrated: bool,
+    /// The Orientation tag (1–8), where present and valid.
+    orientation: Option<u8>,
 }
 
 /// Parses a raw EXIF (TIFF-structured) block. A partly damaged block still gives the tags
@@ -447,12 +560,17 @@ fn read_exif_tags(raw: Vec<u8>) -> Result<(ExifTags, Option<String>), exif::Erro
     });
     let colour_space_uncalibrated =
         field(Tag::ColorSpace).and_then(|v| v.get_uint(0)) == Some(0xFFFF);
+    let orientation = field(Tag::Orientation)
+        .and_then(|v| v.get_uint(0))
+        .filter(|o| (1..=8).contains(o))
+        .map(|o| o as u8);
     Ok((
         ExifTags {
             focal_mm,
             focal_35mm_mm,
             capture_time,
             colour_space_uncalibrated,
+            orientation,
         },
         damage,
     ))
@@ -610,7 +728,12 @@ mod tests {
     }
 
     fn read(name: &str, bytes: Vec<u8>) -> Result<Photo, PhotoError> {
-        read_photo_bytes(Path::new(name), bytes, &PhotoLimits::default())
+        read_photo_bytes(
+            Path::new(name),
+            bytes,
+            &PhotoLimits::default(),
+            &MemoryBudget::new(1 << 30),
+        )
     }
 
     #[test]
@@ -885,7 +1008,13 @@ mod tests {
             max_side: 32,
             ..Default::default()
         };
-        let err = read_photo_bytes(Path::new("wide.png"), bytes.clone(), &narrow).unwrap_err();
+        let err = read_photo_bytes(
+            Path::new("wide.png"),
+            bytes.clone(),
+            &narrow,
+            &MemoryBudget::new(1 << 30),
+        )
+        .unwrap_err();
         assert!(
             matches!(
                 err,
@@ -903,7 +1032,13 @@ mod tests {
             max_decoded_bytes: 1199,
             ..Default::default()
         };
-        let err = read_photo_bytes(Path::new("big.png"), bytes.clone(), &small).unwrap_err();
+        let err = read_photo_bytes(
+            Path::new("big.png"),
+            bytes.clone(),
+            &small,
+            &MemoryBudget::new(1 << 30),
+        )
+        .unwrap_err();
         assert!(
             matches!(err, PhotoError::OverBudget { bytes: 1200, .. }),
             "{err}"
@@ -912,7 +1047,15 @@ mod tests {
             max_decoded_bytes: 1200,
             ..Default::default()
         };
-        assert!(read_photo_bytes(Path::new("ok.png"), bytes, &exact).is_ok());
+        assert!(
+            read_photo_bytes(
+                Path::new("ok.png"),
+                bytes,
+                &exact,
+                &MemoryBudget::new(1 << 30)
+            )
+            .is_ok()
+        );
     }
 
     #[test]
@@ -928,8 +1071,12 @@ mod tests {
         cut.truncate(cut.len() / 2);
         let err = read("cut.png", cut).unwrap_err();
         assert!(err.to_string().starts_with("cut.png: "), "{err}");
-        let err = read_photo(Path::new("/nonexistent/site.jpg")).unwrap_err();
-        assert!(matches!(err, PhotoError::Io { .. }));
+        let err = read_photo(
+            Path::new("/nonexistent/site.jpg"),
+            &MemoryBudget::new(1 << 30),
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("does not exist"), "{err}");
         let float = DynamicImage::ImageRgb32F(ImageBuffer::from_pixel(2, 2, Rgb([0.5f32; 3])));
         let mut tiff = Vec::new();
         float
