@@ -41,7 +41,8 @@ pub struct Refined {
 /// rejected.
 const BEHIND_PX: f64 = 1e6;
 
-fn residuals(e: &Estimate, site: &[DVec3], pixels: &[DVec2], out: &mut Vec<f64>) {
+/// The 2n residuals projected − measured, (u, v) per point, into `out`.
+pub(super) fn residuals(e: &Estimate, site: &[DVec3], pixels: &[DVec2], out: &mut Vec<f64>) {
     out.clear();
     for (p, px) in site.iter().zip(pixels) {
         match e.project(*p) {
@@ -94,6 +95,52 @@ fn steps(e: &Estimate, free: Free, scale_m: f64) -> Vec<f64> {
     h
 }
 
+/// The Jacobian of the residuals at `e` by central differences, as one row of 2n partial
+/// derivatives per free parameter (the layout [`apply`] reads its increments in).
+pub(super) fn jacobian(
+    e: &Estimate,
+    site: &[DVec3],
+    pixels: &[DVec2],
+    free: Free,
+    scale_m: f64,
+) -> Vec<Vec<f64>> {
+    let mut jac = vec![vec![0.0; 2 * site.len()]; free.count()];
+    jacobian_into(
+        e,
+        site,
+        pixels,
+        free,
+        scale_m,
+        &mut jac,
+        (&mut Vec::new(), &mut Vec::new()),
+    );
+    jac
+}
+
+/// [`jacobian`] into `jac`, with scratch space for the two displaced residual vectors.
+fn jacobian_into(
+    e: &Estimate,
+    site: &[DVec3],
+    pixels: &[DVec2],
+    free: Free,
+    scale_m: f64,
+    jac: &mut [Vec<f64>],
+    (plus, minus): (&mut Vec<f64>, &mut Vec<f64>),
+) {
+    let m = free.count();
+    let h = steps(e, free, scale_m);
+    for j in 0..m {
+        let mut d = vec![0.0; m];
+        d[j] = h[j];
+        residuals(&apply(e, free, &d), site, pixels, plus);
+        d[j] = -h[j];
+        residuals(&apply(e, free, &d), site, pixels, minus);
+        for (k, out) in jac[j].iter_mut().enumerate() {
+            *out = (plus[k] - minus[k]) / (2.0 * h[j]);
+        }
+    }
+}
+
 /// Refines `start` on the (centred) points; `scale_m` is their spread, for step sizes.
 pub fn refine(
     start: &Estimate,
@@ -111,17 +158,15 @@ pub fn refine(
     let mut jac = vec![vec![0.0; 2 * site.len()]; m];
     let (mut plus, mut minus) = (Vec::new(), Vec::new());
     for _ in 0..200 {
-        let h = steps(&e, free, scale_m);
-        for j in 0..m {
-            let mut d = vec![0.0; m];
-            d[j] = h[j];
-            residuals(&apply(&e, free, &d), site, pixels, &mut plus);
-            d[j] = -h[j];
-            residuals(&apply(&e, free, &d), site, pixels, &mut minus);
-            for (k, out) in jac[j].iter_mut().enumerate() {
-                *out = (plus[k] - minus[k]) / (2.0 * h[j]);
-            }
-        }
+        jacobian_into(
+            &e,
+            site,
+            pixels,
+            free,
+            scale_m,
+            &mut jac,
+            (&mut plus, &mut minus),
+        );
         let mut jtj = Square::zeros(m);
         let mut jtr = vec![0.0; m];
         for a in 0..m {
@@ -165,18 +210,16 @@ pub fn refine(
     let spare = (2 * site.len()).saturating_sub(m);
     let covariance = (spare > 0)
         .then(|| {
-            let h = steps(&e, free, scale_m);
             let mut jtj = Square::zeros(m);
-            for j in 0..m {
-                let mut d = vec![0.0; m];
-                d[j] = h[j];
-                residuals(&apply(&e, free, &d), site, pixels, &mut plus);
-                d[j] = -h[j];
-                residuals(&apply(&e, free, &d), site, pixels, &mut minus);
-                for (k, out) in jac[j].iter_mut().enumerate() {
-                    *out = (plus[k] - minus[k]) / (2.0 * h[j]);
-                }
-            }
+            jacobian_into(
+                &e,
+                site,
+                pixels,
+                free,
+                scale_m,
+                &mut jac,
+                (&mut plus, &mut minus),
+            );
             for a in 0..m {
                 for b in 0..m {
                     *jtj.at_mut(a, b) = jac[a].iter().zip(&jac[b]).map(|(x, y)| x * y).sum();
