@@ -426,6 +426,19 @@ mod csv {
         );
         let e = parse(header).unwrap_err();
         assert!(e.contains("no control points"), "{e}");
+        let e = parse(&format!("{header}{},1,2,3,4,5\n", "a".repeat(257))).unwrap_err();
+        assert!(
+            e.starts_with("site/control.csv: line 2: ") && e.contains("longer than 256"),
+            "{e}"
+        );
+        assert!(parse(&format!("{header}{},1,2,3,4,5\n", "a".repeat(256))).is_ok());
+        let e = parse(&format!("{header}a\u{7}b,1,2,3,4,5\n")).unwrap_err();
+        assert!(
+            e.contains("line 2") && e.contains("control character"),
+            "{e}"
+        );
+        let e = parse(&format!("{header}A,1,2,{},4,5\n", "9".repeat(10_000))).unwrap_err();
+        assert!(e.contains("finite") && e.len() < 300, "{e}");
     }
 }
 
@@ -576,6 +589,117 @@ fn the_command_line_reports_a_bad_line_and_writes_nothing() {
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("control.csv: line 3"), "{stderr}");
+    assert!(!dir.join("camera.toml").exists());
+}
+
+/// Runs `aquatint calibrate` in `dir` on its photo.png and control.csv (the table, not
+/// JSON).
+fn calibrate_in(dir: &std::path::Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_aquatint"))
+        .current_dir(dir)
+        .args([
+            "calibrate",
+            "--photo",
+            "photo.png",
+            "--points",
+            "control.csv",
+            "-o",
+            "camera.toml",
+        ])
+        .output()
+        .unwrap()
+}
+
+/// Issue #15, reproducer 1: a name of 65 536 bytes made the table's formatting panic after
+/// camera.toml was written. Now the loader refuses it with the line, and nothing is written.
+#[test]
+fn a_name_of_65536_bytes_is_refused_with_its_line_and_nothing_is_written() {
+    let dir = scratch("cli-long-name");
+    image::RgbImage::from_pixel(PHOTO_W, PHOTO_H, image::Rgb([90, 120, 160]))
+        .save(dir.join("photo.png"))
+        .unwrap();
+    let mut pts = points(&photo_truth(), 24, 0.3, 17, false);
+    pts[3].name = "N".repeat(65_536);
+    write_csv(&dir.join("control.csv"), &pts);
+    let out = calibrate_in(&dir);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    // The header comment and the column line come first: the fourth point is on line 6.
+    assert!(
+        stderr.contains("control.csv: line 6: ") && stderr.contains("longer than 256"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("(65536 characters)"), "{stderr}");
+    assert!(stderr.len() < 1000, "the message quotes the name whole");
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(!left.iter().any(|n| n.starts_with("camera")), "{left:?}");
+}
+
+/// A long name the loader accepts is cut in the table and in the camera file's header, so
+/// the report stays readable; the camera file is written and reads back.
+#[test]
+fn a_long_accepted_name_is_cut_in_the_table() {
+    let dir = scratch("cli-cut-name");
+    image::RgbImage::from_pixel(PHOTO_W, PHOTO_H, image::Rgb([90, 120, 160]))
+        .save(dir.join("photo.png"))
+        .unwrap();
+    let mut pts = points(&photo_truth(), 24, 0.3, 17, false);
+    pts[3].name = format!("quay-{}", "x".repeat(250));
+    write_csv(&dir.join("control.csv"), &pts);
+    let out = calibrate_in(&dir);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let longest = stdout.lines().map(|l| l.chars().count()).max().unwrap();
+    assert!(longest < 120, "a table line of {longest} characters");
+    assert!(
+        stdout.contains("quay-xxx") && stdout.contains('…'),
+        "{stdout}"
+    );
+    assert!(dir.join("camera.toml").is_file());
+}
+
+/// The control points are read under the input policy: a symlink to a device is refused
+/// unread, a directory is named as one.
+#[cfg(unix)]
+#[test]
+fn control_points_behind_a_symlink_to_dev_zero_are_refused_unread() {
+    use aquatint::budget::MemoryBudget;
+    let dir = scratch("points-dev-zero");
+    let link = dir.join("control.csv");
+    std::os::unix::fs::symlink("/dev/zero", &link).unwrap();
+    let budget = MemoryBudget::new(1 << 20);
+    let e = aquatint::load::load_control_points(&link, &budget).unwrap_err();
+    assert!(e.to_string().contains("a character device"), "{e}");
+    assert_eq!(budget.used(), 0);
+    let e = aquatint::load::load_control_points(&dir, &budget).unwrap_err();
+    assert!(e.to_string().contains("a directory"), "{e}");
+}
+
+/// Points clicked on another size of the photo are blamed on the photo's size, by name.
+#[test]
+fn points_outside_the_photo_name_the_photo_and_its_size() {
+    let dir = scratch("cli-outside");
+    // Half the size the points were clicked on.
+    image::RgbImage::new(PHOTO_W / 2, PHOTO_H / 2)
+        .save(dir.join("photo.png"))
+        .unwrap();
+    let pts = points(&photo_truth(), 24, 0.3, 17, false);
+    write_csv(&dir.join("control.csv"), &pts);
+    let out = calibrate_in(&dir);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("outside the photo photo.png, which is 160×120 pixels"),
+        "{stderr}"
+    );
     assert!(!dir.join("camera.toml").exists());
 }
 

@@ -4,11 +4,13 @@
 //! (`[camera] file = "camera.toml"`). docs/calibration.md explains the method and the
 //! report.
 
+use aquatint::budget::MemoryBudget;
 use aquatint::camera::calibrate::{
-    Calibration, CalibrationOptions, ControlPoint, FocalLength, Method, calibrate,
+    Calibration, CalibrationError, CalibrationOptions, ControlPoint, FocalLength, Method, calibrate,
 };
 use aquatint::load::load_control_points;
 use aquatint::load::photo::{PhotoExif, photo_focal_px, read_photo};
+use aquatint::messages::{cut, quote, short};
 use aquatint::output::write_atomically;
 use clap::Args;
 use std::io::Write;
@@ -66,9 +68,17 @@ fn photo_size_and_exif(path: &Path) -> anyhow::Result<((u32, u32), PhotoExif)> {
     Ok(((photo.width, photo.height), photo.exif))
 }
 
+/// Longest point name shown in the report's table and the camera file's header: the loader
+/// allows 256 characters, which would make a table line unreadable.
+const SHOWN_NAME_CHARS: usize = 32;
+
 pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     let ((width, height), exif) = photo_size_and_exif(&args.photo)?;
-    let points = load_control_points(&args.points)?;
+    // The control points' text is the only input that grows with the run; the lead plumbs
+    // --memory-limit into this budget.
+    let budget = MemoryBudget::for_machine();
+    let points = load_control_points(&args.points, &budget)?;
+    check_points_in_photo(&points, &args.photo, width, height)?;
     let positive = |name: &str, v: f64| {
         anyhow::ensure!(
             v.is_finite() && v > 0.0,
@@ -119,20 +129,58 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         refine_k1: !args.no_k1,
         outlier_threshold_px: args.outlier_px,
     };
-    let cal = calibrate(&points, width, height, &options)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", args.points.display()))?;
+    let cal = calibrate(&points, width, height, &options).map_err(|e| match e {
+        // The size is the photo's, not the control points'.
+        CalibrationError::ImageSize(..) => anyhow::anyhow!(
+            "{}: the photo is {width}×{height} pixels; calibration needs 1 to {} per side",
+            args.photo.display(),
+            aquatint::camera::MAX_IMAGE_SIDE
+        ),
+        e => anyhow::anyhow!("{}: {e}", args.points.display()),
+    })?;
+    // Everything is formatted before anything is written, so that a report that cannot be
+    // made leaves no camera file behind.
     let toml = camera_toml(&cal, &points, &args.photo, &args.points);
+    let report = if args.json {
+        format!(
+            "{}\n",
+            serde_json::to_string_pretty(&json_report(&cal, &points))?
+        )
+    } else {
+        table(&cal, &points)
+    };
     write_atomically(&args.output, |w| {
         w.write_all(toml.as_bytes()).map_err(|e| e.to_string())
     })?;
-    if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&json_report(&cal, &points))?
-        );
-    } else {
-        print!("{}", table(&cal, &points));
+    print!("{report}");
+    if !args.json {
         eprintln!("wrote {}", args.output.display());
+    }
+    Ok(())
+}
+
+/// Refuses control points clicked outside the photo: they were measured on another image
+/// (a resized or cropped copy), and the fit would blame them for the photo's size.
+fn check_points_in_photo(
+    points: &[ControlPoint],
+    photo: &Path,
+    width: u32,
+    height: u32,
+) -> anyhow::Result<()> {
+    let (w, h) = (f64::from(width), f64::from(height));
+    if let Some(p) = points
+        .iter()
+        .find(|p| !(0.0..=w).contains(&p.pixel.x) || !(0.0..=h).contains(&p.pixel.y))
+    {
+        anyhow::bail!(
+            "control point {} at pixel ({}, {}) lies outside the photo {}, which is \
+             {width}×{height} pixels (after its EXIF orientation): were the points clicked \
+             on another size of the photo?",
+            quote(&p.name),
+            short(p.pixel.x),
+            short(p.pixel.y),
+            photo.display()
+        );
     }
     Ok(())
 }
@@ -142,6 +190,16 @@ fn flagged_names<'p>(cal: &Calibration, points: &'p [ControlPoint]) -> Vec<&'p s
         .iter()
         .map(|f| points[f.index].name.as_str())
         .collect()
+}
+
+/// The flagged points' names, each cut to [`SHOWN_NAME_CHARS`], for the table and the
+/// camera file's header.
+fn shown_flagged_names(cal: &Calibration, points: &[ControlPoint]) -> String {
+    flagged_names(cal, points)
+        .iter()
+        .map(|n| cut(n, SHOWN_NAME_CHARS))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn method_name(cal: &Calibration) -> String {
@@ -160,14 +218,20 @@ fn method_name(cal: &Calibration) -> String {
 /// The report as text: one line per point, then the summary.
 fn table(cal: &Calibration, points: &[ControlPoint]) -> String {
     let mut out = String::new();
-    let name_width = points
+    // Names are cut, and the width counted in characters (as `{:<w$}` pads), so the width
+    // stays a small number whatever the file holds.
+    let names: Vec<String> = points
         .iter()
-        .map(|p| p.name.len())
+        .map(|p| cut(&p.name, SHOWN_NAME_CHARS))
+        .collect();
+    let name_width = names
+        .iter()
+        .map(|n| n.chars().count())
         .max()
         .unwrap_or(4)
         .max(5);
     out += &format!("{:<name_width$}  {:>12}  note\n", "point", "residual px");
-    for (i, (p, r)) in points.iter().zip(&cal.residuals_px).enumerate() {
+    for (i, (name, r)) in names.iter().zip(&cal.residuals_px).enumerate() {
         let note = match cal.flagged.iter().find(|f| f.index == i) {
             Some(f) => format!(
                 "FLAGGED: left out; {:.1} px from where the other points put it",
@@ -175,7 +239,7 @@ fn table(cal: &Calibration, points: &[ControlPoint]) -> String {
             ),
             None => String::new(),
         };
-        let line = format!("{:<name_width$}  {r:>12.3}  {note}", p.name);
+        let line = format!("{name:<name_width$}  {r:>12.3}  {note}");
         out += line.trim_end();
         out += "\n";
     }
@@ -190,7 +254,7 @@ fn table(cal: &Calibration, points: &[ControlPoint]) -> String {
         if cal.flagged.is_empty() {
             "none".to_owned()
         } else {
-            flagged_names(cal, points).join(", ")
+            shown_flagged_names(cal, points)
         }
     );
     out += &format!("method: {}\n", method_name(cal));
@@ -281,16 +345,18 @@ fn json_report(cal: &Calibration, points: &[ControlPoint]) -> serde_json::Value 
 fn camera_toml(cal: &Calibration, points: &[ControlPoint], photo: &Path, csv: &Path) -> String {
     let p = &cal.parameters;
     let o = p.orientation();
-    let flagged = flagged_names(cal, points);
     let mut out = String::new();
     out += &format!(
         "# Written by aquatint calibrate from {} ({} control points{}) for {} ({}×{} px).\n",
         csv.display(),
         points.len(),
-        if flagged.is_empty() {
+        if cal.flagged.is_empty() {
             String::new()
         } else {
-            format!(", flagged and left out: {}", flagged.join(", "))
+            format!(
+                ", flagged and left out: {}",
+                shown_flagged_names(cal, points)
+            )
         },
         photo.display(),
         p.width,

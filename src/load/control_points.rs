@@ -8,24 +8,53 @@
 //! skipped, `#` comment lines and blank lines ignored but counted. The delimiter is a comma;
 //! columns may come in any order but all six must be named in the header (case and quotes
 //! ignored). Every error names the file and the 1-based line: a missing or extra field, a
-//! value that is not a finite number, a repeated or empty name.
+//! value that is not a finite number, a repeated, empty or over-long name
+//! ([`MAX_NAME_CHARS`]).
+//!
+//! The file is read under the input policy (`load::paths`): a regular file of at most
+//! [`limits::TEXT`] bytes, charged to the run's budget, so a symlink to `/dev/zero` is
+//! refused unread. What is kept per point beyond the text is small and bounded by the
+//! file's size (a name of ≤ 256 characters, five numbers).
 
 use super::SurveyLoadError;
 use super::delimited::{Delimiter, LineKind, decode_text, numbered_lines};
+use super::paths::{Input, InputError, limits, read_input};
+use crate::budget::MemoryBudget;
 use crate::camera::calibrate::ControlPoint;
+use crate::messages::quote;
 use glam::{DVec2, DVec3};
 use std::collections::HashMap;
 use std::path::Path;
 
 const COLUMNS: [&str; 6] = ["name", "x", "y", "z", "u", "v"];
 
-/// Reads the control points of `path`, in file order.
-pub fn load_control_points(path: &Path) -> Result<Vec<ControlPoint>, SurveyLoadError> {
-    let bytes = std::fs::read(path).map_err(|source| SurveyLoadError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    parse_control_points(path, bytes)
+/// Longest control-point name, in characters. A name is a label on a survey board ("T01",
+/// "quay corner NE"); it is printed in the report's table and in the camera file's header,
+/// so one of megabytes would make both unreadable.
+pub const MAX_NAME_CHARS: usize = 256;
+
+/// Why a control-point file could not be loaded: it could not be read under the input
+/// policy, or its text is wrong (with the line).
+#[derive(Debug, thiserror::Error)]
+pub enum ControlPointsError {
+    #[error(transparent)]
+    Input(#[from] InputError),
+    #[error(transparent)]
+    Parse(#[from] SurveyLoadError),
+}
+
+/// Reads the control points of `path`, in file order, charging the file's bytes to
+/// `budget`.
+pub fn load_control_points(
+    path: &Path,
+    budget: &MemoryBudget,
+) -> Result<Vec<ControlPoint>, ControlPointsError> {
+    let bytes = read_input(
+        path,
+        &Input::named("the control-point file", limits::TEXT),
+        budget,
+    )?;
+    Ok(parse_control_points(path, bytes)?)
 }
 
 /// Parses control-point CSV `bytes`; `path` names the file in errors.
@@ -66,6 +95,25 @@ pub fn parse_control_points(
         if name.is_empty() {
             return Err(line_error(line, "the name is empty".to_owned()));
         }
+        if name.chars().any(char::is_control) {
+            return Err(line_error(
+                line,
+                format!(
+                    "the name {} holds a control character; names are printed in the report \
+                     and in the camera file",
+                    quote(&name)
+                ),
+            ));
+        }
+        if name.chars().count() > MAX_NAME_CHARS {
+            return Err(line_error(
+                line,
+                format!(
+                    "the name {} is longer than {MAX_NAME_CHARS} characters",
+                    quote(&name)
+                ),
+            ));
+        }
         let mut values = [0.0; 5];
         for (k, value) in values.iter_mut().enumerate() {
             let column = COLUMNS[k + 1];
@@ -73,13 +121,13 @@ pub fn parse_control_points(
             let v: f64 = field.parse().map_err(|_| {
                 line_error(
                     line,
-                    format!("{column} of {name} is \"{field}\", not a number"),
+                    format!("{column} of {name} is {}, not a number", quote(field)),
                 )
             })?;
             if !v.is_finite() {
                 return Err(line_error(
                     line,
-                    format!("{column} of {name} is {field}: it must be finite"),
+                    format!("{column} of {name} is {}: it must be finite", quote(field)),
                 ));
             }
             *value = v;
@@ -128,8 +176,8 @@ fn header(fields: &[&str]) -> Result<[usize; 6], String> {
             [i] => out[k] = *i,
             [] => {
                 return Err(format!(
-                    "the header {:?} has no column \"{want}\"; expected name,x,y,z,u,v",
-                    fields.join(",")
+                    "the header {} has no column \"{want}\"; expected name,x,y,z,u,v",
+                    quote(&fields.join(","))
                 ));
             }
             _ => return Err(format!("the header names the column \"{want}\" twice")),
