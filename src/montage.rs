@@ -43,6 +43,22 @@ pub enum MontageError {
         width: u32,
         height: u32,
     },
+    /// The photo's size does not fit the calibrated camera: the photo is named, not
+    /// `[camera]`, since a montage is rendered at the photo's size.
+    #[error(
+        "{photo}: the photo is {width} × {height} pixels, but the camera of {scene} was \
+         calibrated on a {calibrated_width} × {calibrated_height} photo and the aspect ratios \
+         differ; use the photo the camera was calibrated on (or a copy resized without \
+         cropping)"
+    )]
+    CameraSize {
+        photo: PathBuf,
+        width: u32,
+        height: u32,
+        scene: PathBuf,
+        calibrated_width: u32,
+        calibrated_height: u32,
+    },
     #[error("{scene}: {field}: the exposure cannot be matched: {message}")]
     Exposure {
         scene: PathBuf,
@@ -80,6 +96,18 @@ pub fn load_montage_inputs(scene: &Scene, spec: &PhotoSpec) -> Result<MontageInp
                 height: photo.height,
             });
         }
+    }
+    if let crate::scene::CameraSpec::Calibrated(p) = &scene.camera
+        && p.scaled_to(photo.width, photo.height).is_err()
+    {
+        return Err(MontageError::CameraSize {
+            photo: spec.path.clone(),
+            width: photo.width,
+            height: photo.height,
+            scene: scene.source.clone(),
+            calibrated_width: p.width,
+            calibrated_height: p.height,
+        });
     }
     let mut warnings = photo.warnings.clone();
     let mut region = |r: &Option<RegionSpec>| {

@@ -152,3 +152,39 @@ fn the_output_format_follows_the_file_name() {
         assert!(!out.exists());
     }
 }
+
+/// Issue #15, reproducer 11: a photo whose shape does not fit the calibrated camera was
+/// blamed on `[camera]`; the message names the photo and its size.
+#[test]
+fn a_photo_of_the_wrong_shape_is_named_with_its_size() {
+    let dir = scratch("photo-shape");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::copy(
+        root.join("scenes/survey/camera.toml"),
+        dir.join("camera.toml"),
+    )
+    .unwrap();
+    image::RgbImage::new(64, 64)
+        .save(dir.join("square.png"))
+        .unwrap();
+    std::fs::write(
+        dir.join("scene.toml"),
+        "[camera]\nfile = \"camera.toml\"\n\n[photo]\npath = \"square.png\"\n\n[photo.water]\npolygons = [[[0, 40], [64, 40], [64, 64], [0, 64]]]\n",
+    )
+    .unwrap();
+    let out = dir.join("never.png");
+    let result = aquatint()
+        .arg("render")
+        .arg(dir.join("scene.toml"))
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("square.png: the photo is 64 × 64 pixels") && stderr.contains("1280 × 720"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+}

@@ -235,3 +235,72 @@ fn bathymetry_errors_name_the_field() {
         "remove bottom.depth_m",
     );
 }
+
+/// Issue #15, reproducer 8: a symlink to `/dev/zero` as the scene was read to 4 GB. It is
+/// refused unread, as what it is.
+#[cfg(unix)]
+#[test]
+fn a_scene_behind_a_symlink_to_dev_zero_is_refused_unread() {
+    let dir = scratch_dir("dev-zero");
+    let link = dir.join("zero.toml");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink("/dev/zero", &link).unwrap();
+    let budget = aquatint::budget::MemoryBudget::new(1 << 20);
+    let e = aquatint::scene::load_scene_with_budget(&link, &budget).unwrap_err();
+    let message = e.to_string();
+    assert!(
+        message.starts_with(&format!("{}: ", link.display())),
+        "{message}"
+    );
+    assert!(message.contains("a character device"), "{message}");
+    assert_eq!(budget.used(), 0);
+}
+
+/// Issue #15, reproducer 11: a directory was reported as "does not exist", as a scene and as
+/// a file the scene names.
+#[test]
+fn a_directory_is_named_as_one_not_as_missing() {
+    let dir = scratch_dir("directory");
+    let e = load_scene(&dir).unwrap_err().to_string();
+    assert!(e.contains("is a directory"), "{e}");
+    assert!(!e.contains("does not exist"), "{e}");
+    std::fs::create_dir_all(dir.join("pier.obj")).unwrap();
+    std::fs::create_dir_all(dir.join("camera.toml")).unwrap();
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, format!("{MINIMAL}[[mesh]]\npath = \"pier.obj\"\n")).unwrap();
+    let e = load_scene(&scene).unwrap_err().to_string();
+    assert!(
+        e.contains("mesh[0].path") && e.contains("pier.obj") && e.contains("is a directory"),
+        "{e}"
+    );
+    std::fs::write(&scene, "[camera]\nfile = \"camera.toml\"\n").unwrap();
+    let e = load_scene(&scene).unwrap_err().to_string();
+    assert!(
+        e.contains("camera.file") && e.contains("is a directory"),
+        "{e}"
+    );
+}
+
+/// Issue #15, reproducer 11: a 10 MB bad value was echoed whole, 1e308 printed as 309
+/// digits.
+#[test]
+fn bad_values_are_quoted_short() {
+    let long = "x".repeat(10_000_000);
+    let e = parse(&format!("{MINIMAL}[output]\ntone_map = \"{long}\"\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.len() < 400, "{} bytes", e.len());
+    assert!(
+        e.contains("output.tone_map") && e.contains("10000000 characters"),
+        "{e}"
+    );
+    let e = parse(&format!("{MINIMAL}[sun]\nzenith_deg = 1e308\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("got 1e308"), "{e}");
+    // A value of the wrong type is quoted by the TOML parser itself; its message is cut.
+    let e = parse(&format!("[camera]\nposition_m = \"{long}\"\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.len() < 400, "{} bytes", e.len());
+}

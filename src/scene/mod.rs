@@ -9,9 +9,12 @@ pub mod locate;
 pub mod photo;
 pub mod presets;
 
+use crate::budget::MemoryBudget;
 use crate::camera::distortion::RadialK1;
 use crate::camera::{CameraError, CameraParameters, PinholeCamera, YawPitchRoll};
 use crate::geometry::transform::{Placement, UpAxis};
+use crate::load::paths::{Input, InputError, limits, read_input_text, resolve};
+use crate::messages::{cut, quote, short};
 use crate::optics::model::WaterModel;
 use crate::optics::sky_light::SkyLightMethod;
 use crate::optics::water::WaterOptics;
@@ -230,39 +233,70 @@ pub struct Scene {
     pub photo: Option<PhotoSpec>,
 }
 
-/// Reads and validates a scene file.
+/// Reads and validates a scene file, under a budget of half the machine's memory.
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
-        path: path.to_owned(),
-        line: None,
-        column: None,
-        field: None,
-        message: format!("cannot read the scene file: {e}"),
-    })?;
-    parse_scene(&text, path)
+    load_scene_with_budget(path, &MemoryBudget::for_machine())
+}
+
+/// Reads and validates a scene file under the input policy (`load::paths`: a regular file,
+/// at most [`limits::SCENE`] bytes, so a symlink to `/dev/zero` is refused unread), charging
+/// its text and that of a camera file it includes to `budget`.
+pub fn load_scene_with_budget(path: &Path, budget: &MemoryBudget) -> Result<Scene, SceneError> {
+    let text = read_input_text(path, &Input::named("the scene file", limits::SCENE), budget)
+        .map_err(|e| SceneError {
+            path: path.to_owned(),
+            line: None,
+            column: None,
+            field: None,
+            message: input_problem(&e),
+        })?;
+    parse_scene_with_budget(&text, path, budget)
 }
 
 /// Parses and validates scene text; `path` names the file in errors and anchors relative paths.
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
-    let file: SceneFile = toml::from_str(text).map_err(|e| {
-        let (line, column) = e
-            .span()
-            .map(|s| locate::line_column(text, s.start))
-            .map_or((None, None), |(l, c)| (Some(l), Some(c)));
-        SceneError {
-            path: path.to_owned(),
-            line,
-            column,
-            field: None,
-            message: e.message().trim().to_owned(),
-        }
-    })?;
-    Validator { text, path }.scene(file)
+    parse_scene_with_budget(text, path, &MemoryBudget::for_machine())
+}
+
+fn parse_scene_with_budget(
+    text: &str,
+    path: &Path,
+    budget: &MemoryBudget,
+) -> Result<Scene, SceneError> {
+    let file: SceneFile = toml::from_str(text).map_err(|e| toml_error(text, path, &e))?;
+    Validator { text, path, budget }.scene(file)
+}
+
+/// Longest TOML parser message kept: serde's messages quote the offending value whole
+/// (`invalid type: string "…"`), which may be megabytes.
+const MAX_PARSER_MESSAGE_CHARS: usize = 240;
+
+fn toml_error(text: &str, path: &Path, e: &toml::de::Error) -> SceneError {
+    let (line, column) = e
+        .span()
+        .map(|s| locate::line_column(text, s.start))
+        .map_or((None, None), |(l, c)| (Some(l), Some(c)));
+    SceneError {
+        path: path.to_owned(),
+        line,
+        column,
+        field: None,
+        message: cut(e.message().trim(), MAX_PARSER_MESSAGE_CHARS),
+    }
+}
+
+/// What is wrong with an input, without the path [`InputError`]'s message starts with (the
+/// scene error names the file itself).
+fn input_problem(e: &InputError) -> String {
+    let text = e.to_string();
+    let prefix = format!("{}: ", e.path().display());
+    text.strip_prefix(&prefix).unwrap_or(&text).to_owned()
 }
 
 struct Validator<'a> {
     text: &'a str,
     path: &'a Path,
+    budget: &'a MemoryBudget,
 }
 
 /// Where a field lives: table, index for `[[arrays]]`, key.
@@ -289,7 +323,7 @@ impl Validator<'_> {
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(self.error(at, format!("must be a finite number, got {v}")))
+            Err(self.error(at, format!("must be a finite number, got {}", short(v))))
         }
     }
 
@@ -297,7 +331,15 @@ impl Validator<'_> {
         if (lo..=hi).contains(&v) {
             Ok(v)
         } else {
-            Err(self.error(at, format!("must lie in [{lo}, {hi}], got {v}")))
+            Err(self.error(
+                at,
+                format!(
+                    "must lie in [{}, {}], got {}",
+                    short(lo),
+                    short(hi),
+                    short(v)
+                ),
+            ))
         }
     }
 
@@ -402,7 +444,10 @@ impl Validator<'_> {
             other => {
                 return Err(self.error(
                     ("output", None, "tone_map"),
-                    format!("unknown tone map \"{other}\"; expected \"clip\" or \"filmic\""),
+                    format!(
+                        "unknown tone map {}; expected \"clip\" or \"filmic\"",
+                        quote(other)
+                    ),
                 ));
             }
         };
@@ -452,24 +497,23 @@ impl Validator<'_> {
             ));
         }
         let path = self.existing_file(at, name, "camera")?;
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| self.error(at, format!("cannot read {}: {e}", path.display())))?;
-        let camera_file: file::CameraFile = toml::from_str(&text).map_err(|e| {
-            let (line, column) = e
-                .span()
-                .map(|s| locate::line_column(&text, s.start))
-                .map_or((None, None), |(l, c)| (Some(l), Some(c)));
-            SceneError {
-                path: path.clone(),
-                line,
-                column,
-                field: None,
-                message: e.message().trim().to_owned(),
-            }
+        let text = read_input_text(
+            &path,
+            &Input::named("the camera file", limits::SCENE),
+            self.budget,
+        )
+        .map_err(|e| {
+            self.error(
+                at,
+                format!("camera file {}: {}", path.display(), input_problem(&e)),
+            )
         })?;
+        let camera_file: file::CameraFile =
+            toml::from_str(&text).map_err(|e| toml_error(&text, &path, &e))?;
         let included = Validator {
             text: &text,
             path: &path,
+            budget: self.budget,
         };
         if camera_file.camera.file.is_some() {
             return Err(included.error(
@@ -526,7 +570,7 @@ impl Validator<'_> {
         if !(fov_y_deg > 0.0 && fov_y_deg <= 179.0) {
             return Err(self.error(
                 ("camera", None, "fov_y_deg"),
-                format!("must lie in (0, 179], got {fov_y_deg}"),
+                format!("must lie in (0, 179], got {}", short(fov_y_deg)),
             ));
         }
         let forward = look_at_m - position_m;
@@ -568,7 +612,10 @@ impl Validator<'_> {
         let roll_deg = required("roll_deg", t.roll_deg)?;
         let focal_px = required("focal_px", t.focal_px)?;
         if focal_px <= 0.0 {
-            return Err(self.error(at("focal_px"), format!("must be positive, got {focal_px}")));
+            return Err(self.error(
+                at("focal_px"),
+                format!("must be positive, got {}", short(focal_px)),
+            ));
         }
         let [cx, cy] = t.principal_point_px.ok_or_else(|| {
             self.error(
@@ -781,7 +828,7 @@ impl Validator<'_> {
                 if !(0.0..1.0).contains(&v) {
                     return Err(self.error(
                         at(key),
-                        format!("must lie in [0, 1) (the Beardsley–Zaneveld integral diverges at 1), got {v}"),
+                        format!("must lie in [0, 1) (the Beardsley–Zaneveld integral diverges at 1), got {}", short(v)),
                     ));
                 }
             }
@@ -823,7 +870,10 @@ impl Validator<'_> {
             Some(other) => {
                 return Err(self.error(
                     at("sky_light"),
-                    format!("unknown sky-light method \"{other}\"; expected \"table\" or \"effective-sun\""),
+                    format!(
+                        "unknown sky-light method {}; expected \"table\" or \"effective-sun\"",
+                        quote(other)
+                    ),
                 ));
             }
         };
@@ -850,7 +900,7 @@ impl Validator<'_> {
         if depth_m.is_nan() || depth_m < 0.0 {
             return Err(self.error(
                 at("depth_m"),
-                format!("must be ≥ 0 (or inf), got {depth_m}"),
+                format!("must be ≥ 0 (or inf), got {}", short(depth_m)),
             ));
         }
         Ok(BottomSpec {
@@ -869,16 +919,21 @@ impl Validator<'_> {
         })
     }
 
-    /// A path of the scene file, resolved against its folder; it must name an existing file.
+    /// A path of the scene file, resolved against its folder; it must name an existing
+    /// regular file (a directory or a device is named as what it is).
     fn existing_file(&self, at: FieldRef, path: &str, what: &str) -> Result<PathBuf, SceneError> {
         let resolved = self.path.parent().unwrap_or(Path::new(".")).join(path);
-        if resolved.is_file() {
-            Ok(resolved)
-        } else {
-            Err(self.error(
-                at,
-                format!("{what} file {} does not exist", resolved.display()),
-            ))
+        let described = format!("{what} file");
+        match resolve(&resolved, &Input::named(&described, u64::MAX)) {
+            Ok(_) => Ok(resolved),
+            Err(e) => {
+                // "does not exist", "is a directory, not a regular file", or an I/O error.
+                let problem = input_problem(&e);
+                let problem = problem
+                    .strip_prefix(&format!("{described} "))
+                    .map_or_else(|| format!(": {problem}"), |p| format!(" {p}"));
+                Err(self.error(at, format!("{described} {}{problem}", resolved.display())))
+            }
         }
     }
 
@@ -891,7 +946,10 @@ impl Validator<'_> {
             Some(other) => {
                 return Err(self.error(
                     at("values"),
-                    format!("expected \"depth\" (positive down) or \"elevation\" (positive up), got \"{other}\""),
+                    format!(
+                        "expected \"depth\" (positive down) or \"elevation\" (positive up), got {}",
+                        quote(other)
+                    ),
                 ));
             }
         };
@@ -901,7 +959,7 @@ impl Validator<'_> {
             Some(other) => {
                 return Err(self.error(
                     at("bottom_path"),
-                    format!("expected \"exact\" or \"flat\", got \"{other}\""),
+                    format!("expected \"exact\" or \"flat\", got {}", quote(other)),
                 ));
             }
         };
@@ -909,7 +967,10 @@ impl Validator<'_> {
         if !(merge_tolerance_m.is_finite() && merge_tolerance_m >= 0.0) {
             return Err(self.error(
                 at("merge_tolerance_m"),
-                format!("must be a finite number ≥ 0, got {merge_tolerance_m}"),
+                format!(
+                    "must be a finite number ≥ 0, got {}",
+                    short(merge_tolerance_m)
+                ),
             ));
         }
         Ok(BathymetrySpec {
@@ -979,7 +1040,10 @@ impl Validator<'_> {
             Some(other) => {
                 return Err(self.error(
                     at("spectrum"),
-                    format!("expected \"pierson-moskowitz\" or \"jonswap\", got \"{other}\""),
+                    format!(
+                        "expected \"pierson-moskowitz\" or \"jonswap\", got {}",
+                        quote(other)
+                    ),
                 ));
             }
         };
@@ -1031,12 +1095,7 @@ impl Validator<'_> {
         let at = |key| ("mesh", Some(i), key);
         let base = self.path.parent().unwrap_or(Path::new("."));
         let path = base.join(&t.path);
-        if !path.is_file() {
-            return Err(self.error(
-                at("path"),
-                format!("mesh file {} does not exist", path.display()),
-            ));
-        }
+        self.existing_file(at("path"), &t.path, "mesh")?;
         let extension = path
             .extension()
             .and_then(|e| e.to_str())
@@ -1063,7 +1122,7 @@ impl Validator<'_> {
                 (Some(other), false) => {
                     return Err(self.error(
                         at("up_axis"),
-                        format!("expected \"z\" or \"y\", got \"{other}\""),
+                        format!("expected \"z\" or \"y\", got {}", quote(other)),
                     ));
                 }
             };
@@ -1074,7 +1133,12 @@ impl Validator<'_> {
         if !scale.is_finite() || scale.to_array().contains(&0.0) {
             return Err(self.error(
                 at("scale"),
-                format!("must be finite and non-zero, got {scale}"),
+                format!(
+                    "must be finite and non-zero, got [{}, {}, {}]",
+                    short(scale.x),
+                    short(scale.y),
+                    short(scale.z)
+                ),
             ));
         }
         let albedo_override = t

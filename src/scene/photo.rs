@@ -3,6 +3,7 @@
 
 use super::file::{OutputTable, PhotoTable, RegionTable};
 use super::{SceneError, Validator};
+use crate::messages::{quote, short};
 use std::path::PathBuf;
 
 /// What a mesh is in a montage.
@@ -91,7 +92,7 @@ impl Validator<'_> {
             Some(other) => {
                 return Err(self.error(
                     ("photo", None, "water_mode"),
-                    format!("`{other}`: must be \"replace\" or \"differential\""),
+                    format!("{}: must be \"replace\" or \"differential\"", quote(other)),
                 ));
             }
         };
@@ -134,8 +135,9 @@ impl Validator<'_> {
                     at("polygons"),
                     format!(
                         "ring {i}, vertex {j}: coordinates must be finite numbers within \
-                         ±{MAX_COORDINATE_PX} pixels, got {:?}",
-                        ring[j]
+                         ±{MAX_COORDINATE_PX} pixels, got [{}, {}]",
+                        short(ring[j][0]),
+                        short(ring[j][1])
                     ),
                 ));
             }
@@ -165,7 +167,8 @@ impl Validator<'_> {
             Some(other) => Err(self.error(
                 ("mesh", Some(i), "role"),
                 format!(
-                    "expected \"proposed\" (new construction) or \"existing\", got \"{other}\""
+                    "expected \"proposed\" (new construction) or \"existing\", got {}",
+                    quote(other)
                 ),
             )),
         }
