@@ -53,6 +53,22 @@ pub enum MontageError {
     },
     #[error(transparent)]
     Budget(BudgetError),
+    /// The photo's size does not fit the calibrated camera: the photo is named, not
+    /// `[camera]`, since a montage is rendered at the photo's size.
+    #[error(
+        "{photo}: the photo is {width} × {height} pixels, but the camera of {scene} was \
+         calibrated on a {calibrated_width} × {calibrated_height} photo and the aspect ratios \
+         differ; use the photo the camera was calibrated on (or a copy resized without \
+         cropping)"
+    )]
+    CameraSize {
+        photo: PathBuf,
+        width: u32,
+        height: u32,
+        scene: PathBuf,
+        calibrated_width: u32,
+        calibrated_height: u32,
+    },
     #[error("{scene}: {field}: the exposure cannot be matched: {message}")]
     Exposure {
         scene: PathBuf,
@@ -101,10 +117,9 @@ pub fn load_montage_inputs(
             u64::from(width) * u64::from(height) * crate::render::FRAME_BYTES_PER_PIXEL,
         )
         .map_err(MontageError::Budget)?;
-    let photo = read_photo(&spec.path, budget)?;
     for (key, given, actual) in [
-        ("width", spec.output_width, photo.width),
-        ("height", spec.output_height, photo.height),
+        ("width", spec.output_width, width),
+        ("height", spec.output_height, height),
     ] {
         if let Some(given) = given.filter(|&g| g != actual) {
             return Err(MontageError::SizeConflict {
@@ -112,11 +127,24 @@ pub fn load_montage_inputs(
                 key,
                 given,
                 photo: spec.path.clone(),
-                width: photo.width,
-                height: photo.height,
+                width,
+                height,
             });
         }
     }
+    if let crate::scene::CameraSpec::Calibrated(p) = &scene.camera
+        && p.scaled_to(width, height).is_err()
+    {
+        return Err(MontageError::CameraSize {
+            photo: spec.path.clone(),
+            width,
+            height,
+            scene: scene.source.clone(),
+            calibrated_width: p.width,
+            calibrated_height: p.height,
+        });
+    }
+    let photo = read_photo(&spec.path, budget)?;
     let mut warnings = photo.warnings.clone();
     let mut region = |r: &Option<RegionSpec>| {
         r.as_ref()
