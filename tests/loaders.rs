@@ -2,6 +2,7 @@
 //! OBJ/MTL files, and bad input of every kind (which must give an error naming the file,
 //! never a panic).
 
+use aquatint::budget::MemoryBudget;
 use aquatint::geometry::transform::UpAxis;
 use aquatint::geometry::{Model, Wrap};
 use aquatint::load::{LoadError, LoadOptions, load_model};
@@ -32,7 +33,7 @@ fn write(dir: &Path, name: &str, contents: impl AsRef<[u8]>) -> PathBuf {
 }
 
 fn load(path: &Path) -> Result<Model, LoadError> {
-    load_model(path, &LoadOptions::default())
+    load_model(path, &LoadOptions::default(), &MemoryBudget::for_machine())
 }
 
 fn load_ok(path: &Path) -> Model {
@@ -591,7 +592,7 @@ fn obj_y_up_option_maps_y_to_z() {
         obj_up_axis: UpAxis::Y,
         ..LoadOptions::default()
     };
-    let model = load_model(&path, &options).expect("loads");
+    let model = load_model(&path, &options, &MemoryBudget::for_machine()).expect("loads");
     assert_near(model.meshes[0].positions[2], DVec3::Z);
     let z_up = load_ok(&path);
     assert_near(z_up.meshes[0].positions[2], DVec3::Y);
@@ -1021,7 +1022,7 @@ fn models_list_the_files_they_refer_to() {
         [
             dir.join("mats/a.mtl"),
             dir.join("b.mtl"),
-            dir.join("mats/../wood.png")
+            dir.join("wood.png")
         ]
     );
 
@@ -1043,4 +1044,399 @@ fn models_list_the_files_they_refer_to() {
             .referenced_files
             .is_empty()
     );
+}
+
+// ---------------------------------------------------------------------------------------
+// Issue #15: hostile inputs (reproducers 2, 7, 8 and 10 of the fuzz campaign)
+// ---------------------------------------------------------------------------------------
+
+/// A scratch directory removed again when the test ends, passed or failed.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(test: &str) -> Scratch {
+        Scratch(scratch_dir(test))
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+fn load_with(path: &Path, budget: &MemoryBudget) -> Result<Model, LoadError> {
+    load_model(path, &LoadOptions::default(), budget)
+}
+
+/// Reproducer 2: 610 bytes, one sparse POSITION accessor without a bufferView declaring
+/// 16 777 215 vertices, used by 4 primitives; it aborted at 7.3 GB. Now refused from the
+/// declared counts before a vertex is decoded.
+fn sparse_giant(primitives: usize, nodes: usize) -> String {
+    // One sparse entry: index 0 (u32), value (1, 1, 1).
+    let mut bytes = 0u32.to_le_bytes().to_vec();
+    bytes.extend(little_endian_f32s(&[[1.0, 1.0, 1.0]]));
+    let primitive = r#"{"attributes": {"POSITION": 0}}"#;
+    let node_list: Vec<String> = (0..nodes).map(|_| r#"{"mesh": 0}"#.to_owned()).collect();
+    format!(
+        r#"{{
+  "asset": {{"version": "2.0"}},
+  "scene": 0,
+  "scenes": [{{"nodes": [{roots}]}}],
+  "nodes": [{node_list}],
+  "meshes": [{{"primitives": [{primitives}]}}],
+  "accessors": [{{"componentType": 5126, "count": 16777215, "type": "VEC3",
+                 "min": [0, 0, 0], "max": [1, 1, 1],
+                 "sparse": {{"count": 1, "indices": {{"bufferView": 0, "componentType": 5125}},
+                             "values": {{"bufferView": 1}}}}}}],
+  "bufferViews": [{{"buffer": 0, "byteLength": 4}}, {{"buffer": 0, "byteOffset": 4, "byteLength": 12}}],
+  "buffers": [{{"byteLength": 16, "uri": "{uri}"}}]
+}}"#,
+        roots = (0..nodes)
+            .map(|i| i.to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+        node_list = node_list.join(", "),
+        primitives = vec![primitive; primitives].join(", "),
+        uri = data_uri(&bytes),
+    )
+}
+
+#[test]
+fn reproducer_2_giant_declared_geometry_is_refused_before_decoding() {
+    let dir = Scratch::new("issue15-giant");
+    // 4 primitives × 16 777 215 vertices: 22 369 620 triangles, about 19 GB estimated.
+    let path = write(&dir.0, "giant.gltf", sparse_giant(4, 1));
+    let budget = MemoryBudget::new(4 << 30);
+    let err = load_with(&path, &budget).unwrap_err();
+    let text = err.to_string();
+    assert!(matches!(err, LoadError::Budget { .. }), "{text}");
+    assert!(
+        text.starts_with(&path.display().to_string())
+            && text.contains("22 369 620 triangles")
+            && text.contains("--memory-limit"),
+        "{text}"
+    );
+    // Only the file's bytes were charged: nothing of the geometry was allocated.
+    assert_eq!(budget.used(), fs::metadata(&path).unwrap().len());
+
+    // 1 000 nodes instancing it: over the fixed total, whatever the budget.
+    let path = write(&dir.0, "instanced.gltf", sparse_giant(1, 1000));
+    let err = load_with(&path, &MemoryBudget::new(u64::MAX)).unwrap_err();
+    let text = err.to_string();
+    assert!(matches!(err, LoadError::TooMuchGeometry { .. }), "{text}");
+    assert!(
+        text.contains("5 592 405 000 triangles") && text.contains("1 000 mesh instance"),
+        "{text}"
+    );
+}
+
+#[test]
+fn instances_are_charged_to_the_budget() {
+    let dir = Scratch::new("issue15-instances");
+    let nodes: Vec<&str> = vec![r#"{"mesh": 0}"#; 1000];
+    let json = embedded_triangle(4, &format!("[{}]", nodes.join(", "))).replace(
+        r#""scenes": [{"nodes": [0]}]"#,
+        &format!(
+            r#""scenes": [{{"nodes": [{}]}}]"#,
+            (0..1000)
+                .map(|i| i.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    );
+    let path = write(&dir.0, "thousand.gltf", json);
+    // 1 000 instances of 3 vertices and 1 triangle: far more than 100 KiB in the renderer.
+    let err = load_with(&path, &MemoryBudget::new(100 << 10)).unwrap_err();
+    assert!(matches!(err, LoadError::Budget { .. }), "{err}");
+    assert!(err.to_string().contains("1 000 triangles"), "{err}");
+    let model = load_with(&path, &MemoryBudget::new(100 << 20)).expect("fits 100 MiB");
+    assert_eq!(model.stats.instances, 1000);
+    assert_eq!(model.stats.triangles, 1000);
+}
+
+#[test]
+fn obj_geometry_is_charged_too() {
+    let dir = Scratch::new("issue15-obj-budget");
+    let path = write(&dir.0, "tri.obj", TRIANGLE_OBJ);
+    let budget = MemoryBudget::new(1 << 20);
+    load_with(&path, &budget).expect("loads");
+    let file = fs::metadata(&path).unwrap().len();
+    // The file, plus at least the placed triangle's estimate.
+    assert!(budget.used() >= file + 3 * 104 + 360, "{}", budget.used());
+    let err = load_with(&path, &MemoryBudget::new(file + 100)).unwrap_err();
+    assert!(matches!(err, LoadError::Budget { .. }), "{err}");
+}
+
+fn png_rgb16(width: u32, height: u32) -> Vec<u8> {
+    let mut png = Vec::new();
+    image::DynamicImage::ImageRgb16(image::ImageBuffer::from_pixel(
+        width,
+        height,
+        image::Rgb([40000u16, 2000, 9]),
+    ))
+    .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+    .expect("encode PNG");
+    png
+}
+
+/// Reproducer 7: three maximal `map_Kd` textures took 3.2 GB, the limit being per image.
+/// Scaled down here: three 64² textures under a total of two.
+#[test]
+fn reproducer_7_textures_are_limited_in_total() {
+    let dir = Scratch::new("issue15-textures");
+    let mut mtl = String::new();
+    let mut obj = String::from("mtllib site.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    for name in ["a", "b", "c"] {
+        write(&dir.0, &format!("{name}.png"), png_rgb16(64, 64));
+        mtl.push_str(&format!("newmtl {name}\nmap_Kd {name}.png\n"));
+        obj.push_str(&format!("usemtl {name}\nf 1 2 3\n"));
+    }
+    write(&dir.0, "site.mtl", mtl);
+    let path = write(&dir.0, "site.obj", obj);
+    let options = LoadOptions {
+        max_total_texture_pixels: 2 * 64 * 64,
+        ..LoadOptions::default()
+    };
+    let model = load_model(&path, &options, &MemoryBudget::new(1 << 30)).expect("loads");
+    let textured = model
+        .materials
+        .iter()
+        .filter(|m| m.base_colour_texture.is_some())
+        .count();
+    assert_eq!(textured, 2);
+    assert!(
+        model
+            .warnings
+            .iter()
+            .any(|w| w.contains("c.png") && w.contains("limit of 8192 texels")),
+        "{:?}",
+        model.warnings
+    );
+
+    // The run's budget bounds them as well: room for the geometry and one texture only.
+    let budget = MemoryBudget::new(100 << 10);
+    let model = load_model(&path, &LoadOptions::default(), &budget).expect("loads");
+    let textured = model
+        .materials
+        .iter()
+        .filter(|m| m.base_colour_texture.is_some())
+        .count();
+    assert_eq!(textured, 1, "{:?}", model.warnings);
+    assert!(
+        model.warnings.iter().any(|w| w.contains("b.png")
+            && w.contains("memory budget")
+            && w.contains("--memory-limit")),
+        "{:?}",
+        model.warnings
+    );
+}
+
+/// Reproducer 8: a symlink to /dev/zero as the model, mtllib, map_Kd, glTF buffer or image
+/// was read to 4 GB; symlinks out of a glTF's folder were followed; OBJ followed `../` and
+/// absolute paths that glTF refuses.
+#[cfg(unix)]
+#[test]
+fn reproducer_8_every_read_goes_through_the_input_policy() {
+    use std::os::unix::fs::symlink;
+    let dir = Scratch::new("issue15-paths");
+    let model_dir = dir.0.join("model");
+    fs::create_dir_all(&model_dir).unwrap();
+    let budget = MemoryBudget::new(1 << 30);
+
+    // The model itself: a device behind a symlink, and a directory.
+    for name in ["zero.obj", "zero.gltf"] {
+        symlink("/dev/zero", model_dir.join(name)).unwrap();
+        let err = load_with(&model_dir.join(name), &budget).unwrap_err();
+        assert!(err.to_string().contains("a character device"), "{err}");
+    }
+    fs::create_dir_all(model_dir.join("folder.obj")).unwrap();
+    let err = load_with(&model_dir.join("folder.obj"), &budget).unwrap_err();
+    assert!(err.to_string().contains("is a directory"), "{err}");
+
+    // OBJ: mtllib and map_Kd to /dev/zero, `../`, absolute; each a warning, geometry kept.
+    write(&dir.0, "outside.mtl", "newmtl x\nKd 1 0 0\n");
+    symlink("/dev/zero", model_dir.join("zero.mtl")).unwrap();
+    symlink("/dev/zero", model_dir.join("zero.png")).unwrap();
+    symlink(dir.0.join("outside.mtl"), model_dir.join("link.mtl")).unwrap();
+    write(
+        &model_dir,
+        "tex.mtl",
+        "newmtl t\nmap_Kd zero.png\nnewmtl u\nmap_Kd ../a.png\n",
+    );
+    write(&dir.0, "a.png", png_rgb16(2, 2));
+    let outside = dir.0.join("outside.mtl");
+    // A referenced file is first checked to lie inside the folder: /dev/zero does not.
+    for (mtllib, expected) in [
+        ("zero.mtl", "/dev/zero, outside"),
+        ("../outside.mtl", "outside the model's folder"),
+        (outside.to_str().unwrap(), "absolute paths are not followed"),
+        ("link.mtl", "outside"),
+    ] {
+        let obj = format!("mtllib {mtllib}\nusemtl x\n{TRIANGLE_OBJ}");
+        let model = load_with(&write(&model_dir, "refs.obj", obj), &budget).expect("loads");
+        assert!(
+            model.warnings.iter().any(|w| w.contains(expected)),
+            "{mtllib}: {:?}",
+            model.warnings
+        );
+        let material = &model.materials[model.meshes[0].material];
+        assert_eq!(material.base_colour.x, 0.5, "{mtllib}: not the outside red");
+    }
+    let obj = format!("mtllib tex.mtl\nusemtl t\n{TRIANGLE_OBJ}usemtl u\nf 3 2 1\n");
+    let model = load_with(&write(&model_dir, "tex.obj", obj), &budget).expect("loads");
+    assert!(
+        model
+            .materials
+            .iter()
+            .all(|m| m.base_colour_texture.is_none())
+    );
+    for expected in ["/dev/zero, outside", "outside the model's folder"] {
+        assert!(
+            model.warnings.iter().any(|w| w.contains(expected)),
+            "{expected}: {:?}",
+            model.warnings
+        );
+    }
+
+    // glTF: a buffer to /dev/zero, a buffer symlinked out of the folder (an error: no
+    // geometry without it), an image to /dev/zero (a warning).
+    let bytes = little_endian_f32s(&ONE_TRIANGLE);
+    write(&dir.0, "outside.bin", &bytes);
+    symlink("/dev/zero", model_dir.join("zero.bin")).unwrap();
+    symlink(dir.0.join("outside.bin"), model_dir.join("escape.bin")).unwrap();
+    let with_uri = |uri: &str| {
+        let buffer = format!(r#"{{"byteLength": {}, "uri": "{uri}"}}"#, bytes.len());
+        gltf_json(&buffer, &ONE_TRIANGLE, 4, SINGLE_NODE)
+    };
+    for (uri, expected) in [
+        ("zero.bin", "/dev/zero, outside"),
+        ("escape.bin", "outside.bin, outside"),
+    ] {
+        let path = write(&model_dir, "buffer.gltf", with_uri(uri));
+        let err = load_with(&path, &budget).unwrap_err();
+        let text = err.to_string();
+        assert!(matches!(err, LoadError::Referenced { .. }), "{text}");
+        assert!(
+            text.starts_with(&path.display().to_string()) && text.contains(expected),
+            "{text}"
+        );
+    }
+    let json = embedded_triangle(4, SINGLE_NODE)
+        .replace(
+            "\"primitives\": [{\"attributes\": {\"POSITION\": 0}",
+            "\"primitives\": [{\"material\": 0, \"attributes\": {\"POSITION\": 0}",
+        )
+        .replacen(
+            "\"asset\"",
+            r#""materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+               "textures": [{"source": 0}],
+               "images": [{"uri": "zero.png"}],
+               "asset""#,
+            1,
+        );
+    let model = load_with(&write(&model_dir, "image.gltf", json), &budget).expect("loads");
+    assert!(
+        model
+            .warnings
+            .iter()
+            .any(|w| w.contains("image 0") && w.contains("/dev/zero, outside")),
+        "{:?}",
+        model.warnings
+    );
+    // Nothing above read a device: the budget holds only small files.
+    assert!(budget.used() < 10 << 20, "{}", budget.used());
+}
+
+/// Reproducer 10 (meshes): accepted though invalid, and refused though valid.
+#[test]
+fn reproducer_10_invalid_inputs_are_refused_and_valid_extras_accepted() {
+    let dir = Scratch::new("issue15-invalid");
+    // Non-finite Kd: warned, and the material falls back to the default grey.
+    for kd in ["nan nan nan", "1 1 inf"] {
+        write(&dir.0, "kd.mtl", format!("newmtl x\nKd {kd}\n"));
+        let obj = format!("mtllib kd.mtl\nusemtl x\n{TRIANGLE_OBJ}");
+        let model = load_ok(&write(&dir.0, "kd.obj", obj));
+        let material = &model.materials[model.meshes[0].material];
+        assert!(material.base_colour.is_finite(), "{kd}");
+        assert_eq!(material.base_colour.x, 0.5, "{kd}");
+        assert!(
+            model
+                .warnings
+                .iter()
+                .any(|w| w.contains("non-finite Kd") && w.contains("\"x\"")),
+            "{kd}: {:?}",
+            model.warnings
+        );
+    }
+
+    // `f 1//1` with no `vn` in the file.
+    let err = load_err(&write(
+        &dir.0,
+        "normals.obj",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n",
+    ));
+    assert!(
+        matches!(err, LoadError::ObjSyntax { line: 4, .. })
+            && err.to_string().contains("0 normals"),
+        "{err}"
+    );
+
+    // glTF 1.0.
+    let json =
+        embedded_triangle(4, SINGLE_NODE).replace(r#""version": "2.0""#, r#""version": "1.0""#);
+    let err = load_err(&write(&dir.0, "one.gltf", json));
+    let text = err.to_string();
+    assert!(
+        matches!(err, LoadError::GltfSyntax { .. })
+            && text.contains("\"1.0\"")
+            && text.contains("only glTF 2.0"),
+        "{text}"
+    );
+
+    // A sparse index past the accessor's count (3 vertices, index 5).
+    let mut bytes = little_endian_f32s(&ONE_TRIANGLE);
+    bytes.extend(5u32.to_le_bytes());
+    bytes.extend(little_endian_f32s(&[[0.1, 0.1, 0.0]]));
+    let json = format!(
+        r#"{{
+  "asset": {{"version": "2.0"}},
+  "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+  "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}}}]}}],
+  "accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                 "min": [0, 0, 0], "max": [1, 1, 1],
+                 "sparse": {{"count": 1, "indices": {{"bufferView": 1, "componentType": 5125}},
+                             "values": {{"bufferView": 2}}}}}}],
+  "bufferViews": [{{"buffer": 0, "byteLength": 36}}, {{"buffer": 0, "byteOffset": 36, "byteLength": 4}},
+                  {{"buffer": 0, "byteOffset": 40, "byteLength": 12}}],
+  "buffers": [{{"byteLength": 52, "uri": "{}"}}]
+}}"#,
+        data_uri(&bytes)
+    );
+    let err = load_err(&write(&dir.0, "sparse.gltf", &json));
+    assert!(
+        matches!(err, LoadError::BadGeometry { .. }) && err.to_string().contains("sparse index 5"),
+        "{err}"
+    );
+    // The same with index 2 is fine.
+    let json = json.replace(&data_uri(&bytes), &{
+        let mut good = little_endian_f32s(&ONE_TRIANGLE);
+        good.extend(2u32.to_le_bytes());
+        good.extend(little_endian_f32s(&[[0.1, 0.1, 0.0]]));
+        data_uri(&good)
+    });
+    load_ok(&write(&dir.0, "sparse-ok.gltf", json));
+
+    // `extras` may be any JSON value.
+    for extras in [r#"[1, 2]"#, r#""note""#, "42", "null", r#"{"a": 1}"#] {
+        let json = embedded_triangle(4, SINGLE_NODE).replace(
+            r#""asset": {"version": "2.0"}"#,
+            &format!(r#""asset": {{"version": "2.0", "extras": {extras}}}"#),
+        );
+        let json = json.replace(
+            r#"[{"mesh": 0}]"#,
+            &format!(r#"[{{"mesh": 0, "extras": {extras}}}]"#),
+        );
+        load_ok(&write(&dir.0, "extras.gltf", json));
+    }
 }

@@ -2,6 +2,8 @@
 //! loaded and prints it first, so a message read in a log or a terminal says which of the
 //! scene's many files is at fault without any context from the caller.
 
+use super::paths::InputError;
+use crate::budget::BudgetError;
 use std::path::PathBuf;
 
 /// Why a model file could not be loaded.
@@ -18,6 +20,48 @@ pub enum LoadError {
         what: String,
         #[source]
         source: std::io::Error,
+    },
+
+    /// The model file itself was refused by the input policy (`load::paths`): missing, a
+    /// directory or device, too large, or over the run's memory budget. The policy's message
+    /// starts with the path.
+    #[error(transparent)]
+    Input(InputError),
+
+    /// A file the model refers to (a glTF buffer) was refused by the input policy: outside
+    /// the model's folder (also through a symlink), not a regular file, too large.
+    #[error("{path}: {source}")]
+    Referenced {
+        path: PathBuf,
+        #[source]
+        source: InputError,
+    },
+
+    /// What the file declares would take more memory than the run's budget has left.
+    #[error("{path}: {source}")]
+    Budget {
+        path: PathBuf,
+        #[source]
+        source: BudgetError,
+    },
+
+    /// More geometry after instancing than one run draws, whatever the memory budget.
+    #[error(
+        "{path}: the model places {} {what} after instancing ({detail}), more than the limit \
+         of {} {what} per model; this limit is fixed (the renderer's vertex indices are 32-bit) \
+         and {} does not raise it: simplify the model or split it",
+        group(*.count),
+        group(*.limit),
+        crate::budget::FLAG
+    )]
+    TooMuchGeometry {
+        path: PathBuf,
+        /// "triangles" or "vertices"
+        what: &'static str,
+        count: u64,
+        limit: u64,
+        /// "3 instances of mesh 0 …", where the count comes from.
+        detail: String,
     },
 
     /// The extension is none of the formats the loaders know.
@@ -91,6 +135,19 @@ pub enum LoadError {
     Internal { path: PathBuf, message: String },
 }
 
+/// A count with thin groups of three digits, "22 369 620", readable at a glance.
+pub(crate) fn group(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::with_capacity(digits.len() + digits.len() / 3);
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    out
+}
+
 /// What a user can do about a required extension, for the common ones.
 fn extension_advice(extension: &str) -> &'static str {
     match extension {
@@ -121,6 +178,14 @@ mod tests {
         let text = e.to_string();
         assert!(text.starts_with("site/house.fbx: "), "{text}");
         assert!(text.contains(".obj") && text.contains(".gltf") && text.contains(".glb"));
+    }
+
+    #[test]
+    fn counts_are_grouped_by_thousands() {
+        assert_eq!(group(0), "0");
+        assert_eq!(group(999), "999");
+        assert_eq!(group(1000), "1 000");
+        assert_eq!(group(22_369_620), "22 369 620");
     }
 
     #[test]

@@ -13,8 +13,11 @@
 //! Node transforms are composed in f64: exporters put georeferenced offsets into node
 //! translations, where f32 arithmetic would lose decimetres.
 
-use super::texture::decode_texture;
+use super::geometry_budget::GeometryTotal;
+use super::paths::{self, Input, InputError, limits};
+use super::texture::TextureDecoder;
 use super::{LoadError, LoadOptions};
+use crate::budget::MemoryBudget;
 use crate::geometry::transform::site_from_gltf;
 use crate::geometry::{Material, Mesh, Model, ModelStats, Texture, Wrap};
 use base64::Engine as _;
@@ -24,7 +27,6 @@ use gltf::mesh::Mode;
 use gltf::{Gltf, Semantic};
 use std::borrow::Cow;
 use std::collections::HashMap;
-use std::fs;
 use std::panic::{self, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -34,32 +36,44 @@ use std::sync::Arc;
 const MAX_UNBACKED_ELEMENTS: usize = 1 << 24;
 
 /// Loads a `.gltf` or `.glb` file into site axes.
-pub(crate) fn load_gltf(path: &Path, options: &LoadOptions) -> Result<Model, LoadError> {
-    let bytes = fs::read(path).map_err(|source| LoadError::Io {
-        path: path.to_path_buf(),
-        what: "the file".to_owned(),
-        source,
-    })?;
-    panic::catch_unwind(AssertUnwindSafe(|| load_gltf_bytes(path, &bytes, options))).unwrap_or_else(
-        |payload| {
-            Err(LoadError::Internal {
-                path: path.to_path_buf(),
-                message: super::panic_message(payload.as_ref()),
-            })
-        },
-    )
+pub(crate) fn load_gltf(
+    path: &Path,
+    options: &LoadOptions,
+    budget: &MemoryBudget,
+) -> Result<Model, LoadError> {
+    let bytes = paths::read_input(path, &Input::named("the file", limits::MESH), budget)
+        .map_err(LoadError::Input)?;
+    panic::catch_unwind(AssertUnwindSafe(|| {
+        load_gltf_bytes(path, &bytes, options, budget)
+    }))
+    .unwrap_or_else(|payload| {
+        Err(LoadError::Internal {
+            path: path.to_path_buf(),
+            message: super::panic_message(payload.as_ref()),
+        })
+    })
 }
 
-fn load_gltf_bytes(path: &Path, bytes: &[u8], options: &LoadOptions) -> Result<Model, LoadError> {
+fn load_gltf_bytes(
+    path: &Path,
+    bytes: &[u8],
+    options: &LoadOptions,
+    budget: &MemoryBudget,
+) -> Result<Model, LoadError> {
     let gltf = parse(path, bytes)?;
-    let folder = path.parent().unwrap_or(Path::new(""));
-    let buffers = resolve_buffers(path, folder, &gltf)?;
+    // Before a buffer is read or a vertex decoded: what the accessors declare, times the
+    // nodes that draw them, must fit (reproducer 2 of issue #15: 610 bytes declaring 67
+    // million vertices).
+    declared_geometry(&gltf.document).charge(path, budget)?;
+    let folder = super::obj::model_folder(path);
+    let buffers = resolve_buffers(path, folder, &gltf, budget)?;
     let mut loader = SceneLoader {
         path,
         folder,
         document: &gltf.document,
         buffers: &buffers,
-        options,
+        budget,
+        textures: TextureDecoder::new(options, budget),
         warnings: Vec::new(),
         materials: Vec::new(),
         material_slots: HashMap::new(),
@@ -132,9 +146,13 @@ fn parse(path: &Path, bytes: &[u8]) -> Result<Gltf, LoadError> {
     }
     if bytes.starts_with(b"glTF") {
         check_glb_header(bytes).map_err(syntax)?;
+    } else {
+        // A glTF 1.0 file would fail below with a confusing complaint about its layout.
+        check_json_version(bytes).map_err(syntax)?;
     }
     let unvalidated =
         Gltf::from_slice_without_validation(bytes).map_err(|e| syntax(describe(e)))?;
+    check_version(&unvalidated.as_json().asset.version).map_err(syntax)?;
     // Before validation, which would only say "Unsupported" at a JSON path.
     if let Some(extension) = unvalidated
         .extensions_required()
@@ -152,6 +170,105 @@ fn parse(path: &Path, bytes: &[u8]) -> Result<Gltf, LoadError> {
     let document =
         gltf::Document::from_json(document.into_json()).map_err(|e| syntax(describe(e)))?;
     Ok(Gltf { document, blob })
+}
+
+/// `asset.version` of a glTF JSON file, read before the document is parsed as glTF 2.0.
+fn check_json_version(bytes: &[u8]) -> Result<(), String> {
+    #[derive(serde::Deserialize)]
+    struct Asset {
+        version: Option<serde_json::Value>,
+    }
+    #[derive(serde::Deserialize)]
+    struct Peek {
+        asset: Option<Asset>,
+    }
+    // Unreadable JSON is the full parser's to report.
+    let Ok(peek) = serde_json::from_slice::<Peek>(bytes) else {
+        return Ok(());
+    };
+    match peek.asset.and_then(|a| a.version) {
+        Some(serde_json::Value::String(version)) => check_version(&version),
+        Some(other) => Err(format!(
+            "asset.version is {}, not a version string such as \"2.0\"",
+            crate::messages::quote(&other.to_string())
+        )),
+        None => Ok(()),
+    }
+}
+
+/// glTF 1.0 is a different format (techniques and shaders, meshes keyed by name), not an
+/// older glTF 2.0: refuse anything but major version 2.
+fn check_version(version: &str) -> Result<(), String> {
+    let major = version.split('.').next().unwrap_or("");
+    if major == "2" {
+        return Ok(());
+    }
+    Err(format!(
+        "asset.version is {}; only glTF 2.0 is supported (glTF 1.0 is a different format: \
+         convert the file to glTF 2.0 first, e.g. with the Khronos glTF-Pipeline or Blender)",
+        crate::messages::quote(version)
+    ))
+}
+
+/// The geometry the document declares after instancing: every primitive's POSITION and
+/// index counts times the nodes of the scene that draw its mesh, walked like
+/// [`SceneLoader::place_scene`] walks it (a node reached twice counts once; the walk that
+/// places the meshes refuses it).
+fn declared_geometry(document: &gltf::Document) -> GeometryTotal {
+    let nodes: Vec<gltf::Node> = document.nodes().collect();
+    let mut instances = vec![0u64; document.meshes().len()];
+    let mut visited = vec![false; nodes.len()];
+    let mut stack = scene_roots(document, &nodes);
+    while let Some(index) = stack.pop() {
+        if std::mem::replace(&mut visited[index], true) {
+            continue;
+        }
+        if let Some(mesh) = nodes[index].mesh() {
+            instances[mesh.index()] += 1;
+        }
+        stack.extend(nodes[index].children().map(|c| c.index()));
+    }
+    let mut total = GeometryTotal {
+        instances: instances.iter().sum(),
+        ..GeometryTotal::default()
+    };
+    for mesh in document.meshes() {
+        let drawn = instances[mesh.index()];
+        if drawn == 0 {
+            continue;
+        }
+        for primitive in mesh.primitives() {
+            let vertices = primitive
+                .get(&Semantic::Positions)
+                .map_or(0, |a| a.count() as u64);
+            let corners = primitive.indices().map_or(vertices, |a| a.count() as u64);
+            let triangles = match primitive.mode() {
+                Mode::Triangles => corners / 3,
+                Mode::TriangleStrip | Mode::TriangleFan => corners.saturating_sub(2),
+                _ => continue,
+            };
+            total.add(vertices, triangles, drawn);
+        }
+    }
+    total
+}
+
+/// The nodes the scene starts from: the default scene's, else the first scene's, else
+/// every node that is no other's child.
+fn scene_roots(document: &gltf::Document, nodes: &[gltf::Node]) -> Vec<usize> {
+    match document
+        .default_scene()
+        .or_else(|| document.scenes().next())
+    {
+        Some(scene) => scene.nodes().map(|n| n.index()).collect(),
+        None => {
+            let mut is_child = vec![false; nodes.len()];
+            for child in nodes.iter().flat_map(|n| n.children()) {
+                is_child[child.index()] = true;
+            }
+            (0..nodes.len()).filter(|&i| !is_child[i]).collect()
+        }
+    }
 }
 
 /// gltf-json's validation reads the POSITION accessor of each primitive (for its min/max)
@@ -242,6 +359,7 @@ fn resolve_buffers<'g>(
     path: &Path,
     folder: &Path,
     gltf: &'g Gltf,
+    budget: &MemoryBudget,
 ) -> Result<Vec<Cow<'g, [u8]>>, LoadError> {
     gltf.document
         .buffers()
@@ -260,9 +378,10 @@ fn resolve_buffers<'g>(
                         });
                     }
                 },
-                gltf::buffer::Source::Uri(uri) => {
-                    Cow::Owned(read_uri(folder, uri).map_err(|e| e.into_error(path, what, uri))?)
-                }
+                gltf::buffer::Source::Uri(uri) => Cow::Owned(
+                    read_uri(folder, uri, &what, limits::MESH, budget)
+                        .map_err(|e| e.into_error(path, what, uri))?,
+                ),
             };
             if data.len() < buffer.length() {
                 return Err(LoadError::BufferTooShort {
@@ -281,8 +400,9 @@ fn resolve_buffers<'g>(
 enum UriError {
     /// Refused without touching the filesystem.
     Refused(String),
-    /// A file inside the model's folder that could not be read.
-    Io(PathBuf, std::io::Error),
+    /// A file the input policy refused or could not read (outside the folder through a
+    /// symlink, not a regular file, too large, unreadable).
+    Input(InputError),
 }
 
 impl UriError {
@@ -294,9 +414,8 @@ impl UriError {
                 uri: uri.to_owned(),
                 reason,
             },
-            UriError::Io(file, source) => LoadError::Io {
+            UriError::Input(source) => LoadError::Referenced {
                 path: path.to_path_buf(),
-                what: format!("{what} ({})", file.display()),
                 source,
             },
         }
@@ -304,8 +423,10 @@ impl UriError {
 
     fn describe(&self, uri: &str) -> String {
         match self {
-            UriError::Refused(reason) => format!("URI {uri:?} is refused: {reason}"),
-            UriError::Io(file, e) => format!("cannot read {}: {e}", file.display()),
+            UriError::Refused(reason) => {
+                format!("URI {} is refused: {reason}", crate::messages::quote(uri))
+            }
+            UriError::Input(e) => e.to_string(),
         }
     }
 }
@@ -331,13 +452,21 @@ fn referenced_files(folder: &Path, document: &gltf::Document) -> Vec<PathBuf> {
     files
 }
 
-/// The bytes of a `data:` URI or of a relative file URI resolved inside `folder`.
-fn read_uri(folder: &Path, uri: &str) -> Result<Vec<u8>, UriError> {
+/// The bytes of a `data:` URI or of a relative file URI resolved inside `folder` (by its
+/// text here, then by the input policy, which also refuses a symlink out of the folder).
+fn read_uri(
+    folder: &Path,
+    uri: &str,
+    what: &str,
+    max_bytes: u64,
+    budget: &MemoryBudget,
+) -> Result<Vec<u8>, UriError> {
     if let Some(data) = uri.strip_prefix("data:") {
         return decode_data_uri(data).map_err(UriError::Refused);
     }
     let file = resolve_relative_uri(folder, uri).map_err(UriError::Refused)?;
-    fs::read(&file).map_err(|e| UriError::Io(file, e))
+    paths::read_input(&file, &Input::referenced(what, folder, max_bytes), budget)
+        .map_err(UriError::Input)
 }
 
 /// The payload of a base64 data URI (`data:<media type>;base64,<payload>`), whatever its
@@ -384,28 +513,7 @@ fn resolve_relative_uri(folder: &Path, uri: &str) -> Result<PathBuf, String> {
         }
     }
     let decoded = percent_decode(uri)?;
-    if decoded.starts_with(['/', '\\']) {
-        return Err("absolute paths are not followed; use a path relative to the model".into());
-    }
-    let mut parts: Vec<&str> = Vec::new();
-    // Backslashes too: Windows exporters write them, and on Windows they would separate.
-    for part in decoded.split(['/', '\\']) {
-        match part {
-            "" | "." => {}
-            ".." => {
-                if parts.pop().is_none() {
-                    return Err("it leads outside the model's folder".to_owned());
-                }
-            }
-            name => parts.push(name),
-        }
-    }
-    if parts.is_empty() {
-        return Err("it names no file".to_owned());
-    }
-    Ok(parts
-        .iter()
-        .fold(folder.to_path_buf(), |p, part| p.join(part)))
+    super::reference::inside_folder(folder, &decoded)
 }
 
 /// `%XX` escapes → bytes → UTF-8, refusing malformed escapes (where the `import` feature
@@ -495,6 +603,16 @@ fn check_accessor(
             buffers,
         )
         .map_err(|p| format!("accessor {index} sparse indices: {p}"))?;
+        check_sparse_indices(
+            &view,
+            indices.offset(),
+            stride,
+            &indices,
+            sparse_count,
+            count,
+            buffers,
+        )
+        .map_err(|p| format!("accessor {index}: {p}"))?;
         let values = sparse.values();
         let view = values.view();
         let stride = view.stride().unwrap_or(element);
@@ -507,6 +625,48 @@ fn check_accessor(
             buffers,
         )
         .map_err(|p| format!("accessor {index} sparse values: {p}"))?;
+    }
+    Ok(())
+}
+
+/// Every sparse index (already range-checked in its view) names an element of the
+/// accessor: the crate's reader skips one past the end without a word.
+fn check_sparse_indices(
+    view: &gltf::buffer::View,
+    offset: usize,
+    stride: usize,
+    indices: &gltf::accessor::sparse::Indices,
+    sparse_count: usize,
+    count: usize,
+    buffers: &[Cow<[u8]>],
+) -> Result<(), String> {
+    use gltf::accessor::sparse::IndexType;
+    let Some(bytes) = buffers
+        .get(view.buffer().index())
+        .and_then(|b| b.get(view.offset() + offset..view.offset() + view.length()))
+    else {
+        return Err(format!("bufferView {} is out of range", view.index()));
+    };
+    for entry in 0..sparse_count {
+        let at = entry * stride;
+        let value = match indices.index_type() {
+            IndexType::U8 => bytes.get(at).map(|&b| u64::from(b)),
+            IndexType::U16 => bytes
+                .get(at..at + 2)
+                .map(|b| u64::from(u16::from_le_bytes([b[0], b[1]]))),
+            IndexType::U32 => bytes
+                .get(at..at + 4)
+                .map(|b| u64::from(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))),
+        };
+        match value {
+            Some(v) if v < count as u64 => {}
+            Some(v) => {
+                return Err(format!(
+                    "sparse index {v} (entry {entry}) is past the accessor's {count} elements"
+                ));
+            }
+            None => return Err(format!("sparse index entry {entry} is out of range")),
+        }
     }
     Ok(())
 }
@@ -588,7 +748,8 @@ struct SceneLoader<'a> {
     folder: &'a Path,
     document: &'a gltf::Document,
     buffers: &'a [Cow<'a, [u8]>],
-    options: &'a LoadOptions,
+    budget: &'a MemoryBudget,
+    textures: TextureDecoder<'a>,
     warnings: Vec<String>,
     materials: Vec<Material>,
     /// glTF material index (`None`: the spec's default material) → index in `materials`.
@@ -623,19 +784,7 @@ impl SceneLoader<'_> {
     fn place_scene(&mut self) -> Result<Placed, LoadError> {
         let document = self.document;
         let nodes: Vec<gltf::Node> = document.nodes().collect();
-        let roots: Vec<usize> = match document
-            .default_scene()
-            .or_else(|| document.scenes().next())
-        {
-            Some(scene) => scene.nodes().map(|n| n.index()).collect(),
-            None => {
-                let mut is_child = vec![false; nodes.len()];
-                for child in nodes.iter().flat_map(|n| n.children()) {
-                    is_child[child.index()] = true;
-                }
-                (0..nodes.len()).filter(|&i| !is_child[i]).collect()
-            }
-        };
+        let roots = scene_roots(document, &nodes);
         let mut placed = Placed {
             meshes: Vec::new(),
             instances: 0,
@@ -959,14 +1108,24 @@ impl SceneLoader<'_> {
     ) -> Option<Texture> {
         let json = self.document.as_json().images.get(image)?;
         let encoded: Result<Cow<[u8]>, String> = match (&json.buffer_view, &json.uri) {
-            (Some(view), _) => self.view_bytes(view.value()).map(Cow::Borrowed),
-            (None, Some(uri)) => read_uri(self.folder, uri)
-                .map(Cow::Owned)
-                .map_err(|e| e.describe(uri)),
+            (Some(view), _) => {
+                view_bytes(self.document, self.buffers, view.value()).map(Cow::Borrowed)
+            }
+            (None, Some(uri)) => read_uri(
+                self.folder,
+                uri,
+                &format!("image {image}"),
+                limits::IMAGE,
+                self.budget,
+            )
+            .map(Cow::Owned)
+            .map_err(|e| e.describe(uri)),
             (None, None) => Err("it has neither a uri nor a bufferView".to_owned()),
         };
+        let textures = &mut self.textures;
         let decoded = encoded.and_then(|bytes| {
-            decode_texture(&bytes, self.options.max_texture_pixels, wrap_u, wrap_v)
+            textures
+                .decode(&format!("image {image}"), &bytes, wrap_u, wrap_v)
                 .map_err(|e| e.to_string())
         });
         match decoded {
@@ -980,28 +1139,31 @@ impl SceneLoader<'_> {
             }
         }
     }
+}
 
-    /// The bytes of a bufferView, range-checked.
-    fn view_bytes(&self, view: usize) -> Result<&[u8], String> {
-        let view = self
-            .document
-            .views()
-            .nth(view)
-            .ok_or_else(|| format!("bufferView {view} does not exist"))?;
-        let start = view.offset();
-        let end = start.checked_add(view.length());
-        self.buffers
-            .get(view.buffer().index())
-            .zip(end)
-            .and_then(|(buffer, end)| buffer.get(start..end))
-            .ok_or_else(|| {
-                format!(
-                    "bufferView {} reaches past the end of buffer {}",
-                    view.index(),
-                    view.buffer().index()
-                )
-            })
-    }
+/// The bytes of a bufferView, range-checked.
+fn view_bytes<'b>(
+    document: &gltf::Document,
+    buffers: &'b [Cow<'b, [u8]>],
+    view: usize,
+) -> Result<&'b [u8], String> {
+    let view = document
+        .views()
+        .nth(view)
+        .ok_or_else(|| format!("bufferView {view} does not exist"))?;
+    let start = view.offset();
+    let end = start.checked_add(view.length());
+    buffers
+        .get(view.buffer().index())
+        .zip(end)
+        .and_then(|(buffer, end)| buffer.get(start..end))
+        .ok_or_else(|| {
+            format!(
+                "bufferView {} reaches past the end of buffer {}",
+                view.index(),
+                view.buffer().index()
+            )
+        })
 }
 
 /// A node's local transform in f64. TRS is composed here rather than by `gltf` (which

@@ -15,12 +15,14 @@ pub mod albedo_map;
 pub mod control_points;
 mod delimited;
 mod error;
+mod geometry_budget;
 pub mod geotiff;
 mod gltf;
 mod obj;
 pub mod paths;
 pub mod photo;
 pub mod picture;
+mod reference;
 mod shoreline;
 mod soundings;
 mod survey_error;
@@ -33,6 +35,7 @@ pub use shoreline::load_shoreline;
 pub use soundings::{FIRST_NON_FINITE_KEPT, load_soundings};
 pub use survey_error::SurveyLoadError;
 
+use crate::budget::MemoryBudget;
 use crate::geometry::Model;
 use crate::geometry::transform::UpAxis;
 use std::path::Path;
@@ -46,29 +49,44 @@ pub struct LoadOptions {
     /// skipped with a warning, so that one oversized image cannot exhaust memory: at linear
     /// f32 RGB a texel costs 12 bytes.
     pub max_texture_pixels: u64,
+    /// Largest total of texels over all the textures of one model file. Textures beyond it
+    /// are skipped with a warning, like oversized ones: the per-image limit alone let three
+    /// maximal textures take 3.2 GB (issue #15).
+    pub max_total_texture_pixels: u64,
 }
 
 impl Default for LoadOptions {
     /// Z up for OBJ (site axes), and textures up to 8192 × 8192 (64 Mi texels, 768 MiB as
-    /// linear f32).
+    /// linear f32), as many as 64 Mi texels in all: one texture at the limit, or sixteen of
+    /// 2048². Decoding one maximal RGBA16 texture peaks at 1.25 GiB (the decoder's 8 bytes
+    /// and the linear 12 bytes per texel), so a model's textures stay well below 2 GiB.
     fn default() -> Self {
         LoadOptions {
             obj_up_axis: UpAxis::default(),
             max_texture_pixels: 8192 * 8192,
+            max_total_texture_pixels: 8192 * 8192,
         }
     }
 }
 
 /// Loads the OBJ or glTF file at `path`, choosing the format by its extension (`.obj`,
 /// `.gltf`, `.glb`, any case).
-pub fn load_model(path: &Path, options: &LoadOptions) -> Result<Model, LoadError> {
+///
+/// Every file is read through [`paths::read_input`] and charged to `budget`, and so are
+/// the geometry after instancing (estimated from the declared counts before any vertex is
+/// decoded, see `geometry_budget`) and each texture's decoded texels.
+pub fn load_model(
+    path: &Path,
+    options: &LoadOptions,
+    budget: &MemoryBudget,
+) -> Result<Model, LoadError> {
     let extension = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match extension.as_deref() {
-        Some("obj") => obj::load_obj(path, options),
-        Some("gltf" | "glb") => self::gltf::load_gltf(path, options),
+        Some("obj") => obj::load_obj(path, options, budget),
+        Some("gltf" | "glb") => self::gltf::load_gltf(path, options, budget),
         _ => Err(LoadError::UnsupportedFormat {
             path: path.to_path_buf(),
         }),
@@ -92,8 +110,12 @@ mod tests {
 
     #[test]
     fn unknown_extension_names_file_and_formats() {
-        let err = load_model(Path::new("scene/house.FBX"), &LoadOptions::default())
-            .expect_err("fbx is not supported");
+        let err = load_model(
+            Path::new("scene/house.FBX"),
+            &LoadOptions::default(),
+            &MemoryBudget::new(1 << 20),
+        )
+        .expect_err("fbx is not supported");
         let text = err.to_string();
         assert!(matches!(err, LoadError::UnsupportedFormat { .. }));
         assert!(
@@ -104,13 +126,17 @@ mod tests {
 
     #[test]
     fn extension_match_ignores_case() {
-        // A missing file with an upper-case extension reaches the OBJ loader (an I/O error),
-        // not the unsupported-format error.
+        // A missing file with an upper-case extension reaches the OBJ loader (the input
+        // policy's "does not exist"), not the unsupported-format error.
         let err = load_model(
             Path::new("/nonexistent/aquatint/HOUSE.OBJ"),
             &LoadOptions::default(),
+            &MemoryBudget::new(1 << 20),
         )
         .expect_err("file does not exist");
-        assert!(matches!(err, LoadError::Io { .. }), "{err}");
+        assert!(
+            matches!(err, LoadError::Input(paths::InputError::NotFound { .. })),
+            "{err}"
+        );
     }
 }

@@ -7,14 +7,17 @@
 //! overflow (relative face indices before the first vertex, `Kd` with fewer than three
 //! numbers), so that no file can panic it.
 
-use super::texture::decode_texture;
+use super::geometry_budget::GeometryTotal;
+use super::paths::{self, Input, InputError, limits};
+use super::reference::{inside_folder, inside_folder_from};
+use super::texture::TextureDecoder;
 use super::{LoadError, LoadOptions};
+use crate::budget::MemoryBudget;
 use crate::geometry::transform::UpAxis;
 use crate::geometry::{Material, Mesh, Model, ModelStats, Texture, Wrap};
 use glam::{DVec3, Vec2, Vec3};
 use std::cell::RefCell;
 use std::collections::HashMap;
-use std::fs;
 use std::io::{self, BufRead, Read};
 use std::panic::{self, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
@@ -30,22 +33,24 @@ const TOBJ_OPTIONS: tobj::LoadOptions = tobj::LoadOptions {
 };
 
 /// Loads an OBJ file and the MTL libraries and textures it names, into site axes through
-/// `options.obj_up_axis`.
-pub(crate) fn load_obj(path: &Path, options: &LoadOptions) -> Result<Model, LoadError> {
-    let bytes = fs::read(path).map_err(|source| LoadError::Io {
-        path: path.to_path_buf(),
-        what: "the file".to_owned(),
-        source,
-    })?;
+/// `options.obj_up_axis`. The libraries and textures must lie in the OBJ's folder, as a
+/// glTF's buffers and images must lie in the glTF's (`load::reference`, `load::paths`).
+pub(crate) fn load_obj(
+    path: &Path,
+    options: &LoadOptions,
+    budget: &MemoryBudget,
+) -> Result<Model, LoadError> {
+    let bytes = paths::read_input(path, &Input::named("the file", limits::MESH), budget)
+        .map_err(LoadError::Input)?;
     check_obj_text(path, &bytes)?;
 
-    let folder = path.parent().unwrap_or(Path::new(""));
+    let folder = model_folder(path);
     let warnings = RefCell::new(Vec::new());
     let libraries = RefCell::new(Vec::new());
     let mut reader = LineCountingReader::new(&bytes);
     let parsed = panic::catch_unwind(AssertUnwindSafe(|| {
         tobj::load_obj_buf(&mut reader, &TOBJ_OPTIONS, |mtl| {
-            load_material_library(path, &folder.join(mtl), &libraries, &warnings)
+            load_material_library(path, folder, mtl, budget, &libraries, &warnings)
         })
     }))
     .map_err(|payload| LoadError::Internal {
@@ -60,24 +65,42 @@ pub(crate) fn load_obj(path: &Path, options: &LoadOptions) -> Result<Model, Load
     // A failed library was already reported by the loader closure.
     let obj_materials = obj_materials.unwrap_or_default();
 
+    // tobj's vertices and triangles are what the meshes will hold: charge them (and their
+    // copies in the renderer) before converting anything.
+    let mut geometry = GeometryTotal::default();
+    for model in obj_models.iter().filter(|m| !m.mesh.indices.is_empty()) {
+        geometry.instances += 1;
+        geometry.add(
+            (model.mesh.positions.len() / 3) as u64,
+            (model.mesh.indices.len() / 3) as u64,
+            1,
+        );
+    }
+    geometry.charge(path, budget)?;
+
     let mut warnings = warnings.into_inner();
     let libraries = libraries.into_inner();
+    let mut textures = TextureDecoder::new(options, budget);
     let mut materials = convert_materials(
         path,
         &obj_materials,
         &libraries,
         folder,
-        options,
+        budget,
+        &mut textures,
         &mut warnings,
     );
     let mut referenced_files: Vec<PathBuf> = libraries.iter().map(|l| l.path.clone()).collect();
     for (m, library_folder) in obj_materials.iter().zip(
         libraries
             .iter()
-            .flat_map(|l| std::iter::repeat_n(l.folder.as_path(), l.material_count)),
+            .flat_map(|l| std::iter::repeat_n(l.folder.as_str(), l.material_count)),
     ) {
         if let Some(name) = &m.diffuse_texture {
-            let texture = library_folder.join(texture_file_name(name));
+            let Ok(texture) = inside_folder_from(folder, library_folder, &texture_file_name(name))
+            else {
+                continue;
+            };
             if texture.is_file() && !referenced_files.contains(&texture) {
                 referenced_files.push(texture);
             }
@@ -126,6 +149,14 @@ pub(crate) fn load_obj(path: &Path, options: &LoadOptions) -> Result<Model, Load
         warnings,
         referenced_files,
     })
+}
+
+/// The folder a model's references resolve in: its parent, `.` for a bare file name.
+pub(super) fn model_folder(path: &Path) -> &Path {
+    match path.parent() {
+        Some(folder) if !folder.as_os_str().is_empty() => folder,
+        _ => Path::new("."),
+    }
 }
 
 /// A `BufRead` over bytes in memory that counts the newlines handed out, so that when tobj
@@ -263,11 +294,9 @@ fn check_face<'a>(
             let Ok(index) = field.parse::<i64>() else {
                 continue;
             };
-            // tobj ignores positive vt and vn references when the file has none of them;
-            // negative ones it still resolves, with arithmetic that can overflow.
-            if kind > 0 && totals[kind] == 0 && index > 0 {
-                continue;
-            }
+            // tobj silently drops positive vt and vn references when the file has none of
+            // them (`f 1//1` without any `vn`): refused like any other reference out of
+            // range, since the file is not what its writer meant.
             let valid = if index > 0 {
                 index.unsigned_abs() <= totals[kind] as u64
             } else {
@@ -297,26 +326,44 @@ fn check_face<'a>(
 /// Where one MTL file's materials came from, so that `map_Kd` resolves against its folder.
 struct MaterialLibrary {
     path: PathBuf,
-    folder: PathBuf,
+    /// Its folder relative to the OBJ's, `/`-separated ("" for the OBJ's own folder).
+    folder: String,
     material_count: usize,
 }
 
-/// The material loader handed to tobj: reads one `mtllib`, or warns and yields nothing.
+/// The material loader handed to tobj: reads one `mtllib` (a path relative to the OBJ's
+/// folder, and inside it), or warns and yields nothing.
 fn load_material_library(
     obj_path: &Path,
-    mtl_path: &Path,
+    obj_folder: &Path,
+    name: &Path,
+    budget: &MemoryBudget,
     libraries: &RefCell<Vec<MaterialLibrary>>,
     warnings: &RefCell<Vec<String>>,
 ) -> tobj::MTLLoadResult {
     let warn = |text: String| warnings.borrow_mut().push(text);
-    let bytes = match fs::read(mtl_path) {
+    let name_text = name.to_string_lossy();
+    let mtl_path = match inside_folder(obj_folder, &name_text) {
+        Ok(p) => p,
+        Err(reason) => {
+            warn(format!(
+                "{}: material library {} is refused: {reason}; its materials are drawn in the \
+                 default grey",
+                obj_path.display(),
+                crate::messages::quote(&name_text)
+            ));
+            return Err(tobj::LoadError::OpenFileFailed);
+        }
+    };
+    let mtl_path = mtl_path.as_path();
+    let input = Input::referenced("material library", obj_folder, limits::TEXT);
+    let bytes = match paths::read_input(mtl_path, &input, budget) {
         Ok(bytes) => bytes,
         Err(e) => {
             warn(format!(
-                "{}: material library {} cannot be read ({e}); its materials are drawn in \
-                 the default grey",
+                "{}: {}; its materials are drawn in the default grey",
                 obj_path.display(),
-                mtl_path.display()
+                describe_input_error(&e)
             ));
             return Err(tobj::LoadError::OpenFileFailed);
         }
@@ -335,7 +382,11 @@ fn load_material_library(
         Ok((materials, names)) => {
             libraries.borrow_mut().push(MaterialLibrary {
                 path: mtl_path.to_path_buf(),
-                folder: mtl_path.parent().unwrap_or(Path::new("")).to_path_buf(),
+                folder: mtl_path
+                    .parent()
+                    .and_then(|p| p.strip_prefix(obj_folder).ok())
+                    .map(|p| p.to_string_lossy().replace('\\', "/"))
+                    .unwrap_or_default(),
                 material_count: materials.len(),
             });
             Ok((materials, names))
@@ -365,6 +416,11 @@ fn find_mtl_problem(bytes: &[u8]) -> Option<(usize, String)> {
     })
 }
 
+/// An input-policy refusal of a referenced file, for a warning (it starts with the file).
+fn describe_input_error(e: &InputError) -> String {
+    e.to_string()
+}
+
 fn describe_tobj_error(e: tobj::LoadError) -> String {
     match e {
         tobj::LoadError::ReadError => "cannot read the line (is the file UTF-8 text?)".to_owned(),
@@ -378,30 +434,64 @@ fn convert_materials(
     obj_materials: &[tobj::Material],
     libraries: &[MaterialLibrary],
     obj_folder: &Path,
-    options: &LoadOptions,
+    budget: &MemoryBudget,
+    decoder: &mut TextureDecoder,
     warnings: &mut Vec<String>,
 ) -> Vec<Material> {
     // tobj appends each library's materials in load order.
     let mut folders = libraries
         .iter()
-        .flat_map(|l| std::iter::repeat_n(l.folder.as_path(), l.material_count));
+        .flat_map(|l| std::iter::repeat_n(l.folder.as_str(), l.material_count));
     let mut textures: HashMap<PathBuf, Option<Arc<Texture>>> = HashMap::new();
     obj_materials
         .iter()
         .map(|m| {
-            let folder = folders.next().unwrap_or(obj_folder);
+            let folder = folders.next().unwrap_or("");
             let texture = m.diffuse_texture.as_deref().and_then(|name| {
-                let texture_path = folder.join(texture_file_name(name));
+                let name = texture_file_name(name);
+                let texture_path = match inside_folder_from(obj_folder, folder, &name) {
+                    Ok(p) => p,
+                    Err(reason) => {
+                        warnings.push(format!(
+                            "{}: texture {} of material {} is refused: {reason}",
+                            obj_path.display(),
+                            crate::messages::quote(&name),
+                            crate::messages::quote(&m.name)
+                        ));
+                        return None;
+                    }
+                };
                 textures
                     .entry(texture_path.clone())
                     .or_insert_with(|| {
-                        load_texture_file(obj_path, &m.name, &texture_path, options, warnings)
+                        let file = TextureFile {
+                            obj_path,
+                            obj_folder,
+                            material: &m.name,
+                            path: &texture_path,
+                        };
+                        load_texture_file(&file, budget, decoder, warnings)
                     })
                     .clone()
             });
             // Without Kd, a textured material shows its texture as is; an untextured one
-            // gets the default grey.
-            let base_colour = match m.diffuse {
+            // gets the default grey. A non-finite Kd (`nan`, `inf` parse as numbers) is
+            // treated as absent, with a warning, as glTF's non-finite baseColorFactor is.
+            let kd = m.diffuse.filter(|kd| {
+                let finite = kd.iter().all(|c| (*c as f32).is_finite());
+                if !finite {
+                    warnings.push(format!(
+                        "{}: material {}: non-finite Kd {} {} {} ignored",
+                        obj_path.display(),
+                        crate::messages::quote(&m.name),
+                        crate::messages::short(kd[0]),
+                        crate::messages::short(kd[1]),
+                        crate::messages::short(kd[2])
+                    ));
+                }
+                finite
+            });
+            let base_colour = match kd {
                 Some(kd) => Vec3::new(kd[0] as f32, kd[1] as f32, kd[2] as f32),
                 None if texture.is_some() => Vec3::ONE,
                 None => Material::default_grey().base_colour,
@@ -426,31 +516,37 @@ fn texture_file_name(statement: &str) -> String {
     name.replace('\\', "/")
 }
 
+/// A `map_Kd` file to load, with what the messages name.
+struct TextureFile<'a> {
+    obj_path: &'a Path,
+    obj_folder: &'a Path,
+    material: &'a str,
+    path: &'a Path,
+}
+
 fn load_texture_file(
-    obj_path: &Path,
-    material: &str,
-    texture_path: &Path,
-    options: &LoadOptions,
+    file: &TextureFile,
+    budget: &MemoryBudget,
+    decoder: &mut TextureDecoder,
     warnings: &mut Vec<String>,
 ) -> Option<Arc<Texture>> {
-    let decoded = fs::read(texture_path)
+    let input = Input::referenced("texture", file.obj_folder, limits::IMAGE);
+    let decoded = paths::read_input(file.path, &input, budget)
         .map_err(|e| e.to_string())
         .and_then(|bytes| {
-            decode_texture(
-                &bytes,
-                options.max_texture_pixels,
-                Wrap::Repeat,
-                Wrap::Repeat,
-            )
-            .map_err(|e| e.to_string())
+            let name = format!("texture {}", file.path.display());
+            decoder
+                .decode(&name, &bytes, Wrap::Repeat, Wrap::Repeat)
+                .map_err(|e| e.to_string())
         });
     match decoded {
         Ok(texture) => Some(Arc::new(texture)),
         Err(e) => {
             warnings.push(format!(
-                "{}: texture {} of material {material:?} is not used: {e}",
-                obj_path.display(),
-                texture_path.display()
+                "{}: texture {} of material {} is not used: {e}",
+                file.obj_path.display(),
+                file.path.display(),
+                crate::messages::quote(file.material)
             ));
             None
         }

@@ -4,22 +4,42 @@
 //! writes), and the renderer works in linear light, so texels are decoded once here. The
 //! `image` crate warns that its decoders may panic on malicious input and that its
 //! allocation limit has holes, so the size is checked from the header before any pixel is
-//! decoded, and the decode runs behind `catch_unwind`.
+//! decoded — against the per-image limit, the total over the model's textures and the
+//! run's memory budget — and the decode runs behind `catch_unwind`.
 
+use super::LoadOptions;
+use crate::budget::{BudgetError, MemoryBudget};
 use crate::geometry::{Texture, Wrap};
 use crate::srgb;
 use image::{DynamicImage, ImageDecoder, ImageReader, Limits};
 use std::io::Cursor;
 use std::panic::{self, AssertUnwindSafe};
 
+/// Bytes a decoded texel keeps for the run: linear f32 RGB.
+const KEPT_BYTES_PER_TEXEL: u64 = 12;
+
 /// Why a texture was not decoded. The loaders turn this into a warning naming the file: a
-/// model without its texture still has geometry and a base colour worth drawing.
+/// model without its texture still has geometry and a base colour worth drawing, so a
+/// texture over a limit or the budget is skipped, as an oversized one always was, rather
+/// than failing the render.
 #[derive(Debug, thiserror::Error)]
 pub(crate) enum TextureError {
     #[error("unrecognised image format (PNG and JPEG are supported)")]
     UnknownFormat,
     #[error("image is {width} × {height} texels, more than the limit of {limit} texels")]
     TooLarge { width: u32, height: u32, limit: u64 },
+    #[error(
+        "image is {width} × {height} texels, and the model's textures already hold {used}; \
+         together more than the limit of {limit} texels for all of one model's textures"
+    )]
+    TotalTooLarge {
+        width: u32,
+        height: u32,
+        used: u64,
+        limit: u64,
+    },
+    #[error("{0}")]
+    Budget(#[from] BudgetError),
     #[error("image has zero width or height")]
     Empty,
     #[error("cannot decode image: {0}")]
@@ -28,77 +48,139 @@ pub(crate) enum TextureError {
     Panic(String),
 }
 
-/// Decodes an encoded PNG or JPEG into a linear RGB texture (alpha is dropped: materials
-/// are opaque Lambertian surfaces).
-///
-/// `max_pixels` bounds width × height, checked from the image header before decoding.
-pub(crate) fn decode_texture(
-    encoded: &[u8],
+/// Decodes the textures of one model under its limits: per image, in total over the
+/// model, and the run's memory budget, each checked from the image header before a pixel
+/// is decoded.
+pub(crate) struct TextureDecoder<'a> {
+    budget: &'a MemoryBudget,
     max_pixels: u64,
-    wrap_u: Wrap,
-    wrap_v: Wrap,
-) -> Result<Texture, TextureError> {
-    let decoded = panic::catch_unwind(AssertUnwindSafe(|| decode_image(encoded, max_pixels)))
+    max_total_pixels: u64,
+    total_pixels: u64,
+}
+
+impl<'a> TextureDecoder<'a> {
+    pub(crate) fn new(options: &LoadOptions, budget: &'a MemoryBudget) -> Self {
+        TextureDecoder {
+            budget,
+            max_pixels: options.max_texture_pixels,
+            max_total_pixels: options.max_total_texture_pixels,
+            total_pixels: 0,
+        }
+    }
+
+    /// Decodes an encoded PNG or JPEG into a linear RGB texture (alpha is dropped:
+    /// materials are opaque Lambertian surfaces). `name` says what the texture is in a
+    /// budget refusal ("texture wood.png").
+    pub(crate) fn decode(
+        &mut self,
+        name: &str,
+        encoded: &[u8],
+        wrap_u: Wrap,
+        wrap_v: Wrap,
+    ) -> Result<Texture, TextureError> {
+        let texture = panic::catch_unwind(AssertUnwindSafe(|| {
+            self.decode_unguarded(name, encoded, wrap_u, wrap_v)
+        }))
         .map_err(|payload| TextureError::Panic(super::panic_message(payload.as_ref())))??;
-    let width = decoded.width() as usize;
-    let height = decoded.height() as usize;
-    let texels = linear_texels(&decoded);
-    Ok(Texture {
-        width,
-        height,
-        texels,
-        wrap_u,
-        wrap_v,
-    })
+        Ok(texture)
+    }
+
+    fn decode_unguarded(
+        &mut self,
+        name: &str,
+        encoded: &[u8],
+        wrap_u: Wrap,
+        wrap_v: Wrap,
+    ) -> Result<Texture, TextureError> {
+        let mut reader = ImageReader::new(Cursor::new(encoded))
+            .with_guessed_format()
+            .map_err(image::ImageError::IoError)?;
+        if reader.format().is_none() {
+            return Err(TextureError::UnknownFormat);
+        }
+        let mut limits = Limits::default();
+        // RGBA16 is the widest layout PNG or JPEG decode to: 8 bytes per texel.
+        limits.max_alloc = Some(self.max_pixels.saturating_mul(8).max(1 << 20));
+        reader.limits(limits);
+        let decoder = reader.into_decoder()?;
+        let (width, height) = decoder.dimensions();
+        if width == 0 || height == 0 {
+            return Err(TextureError::Empty);
+        }
+        let texels = u64::from(width) * u64::from(height);
+        if texels > self.max_pixels {
+            return Err(TextureError::TooLarge {
+                width,
+                height,
+                limit: self.max_pixels,
+            });
+        }
+        if self.total_pixels.saturating_add(texels) > self.max_total_pixels {
+            return Err(TextureError::TotalTooLarge {
+                width,
+                height,
+                used: self.total_pixels,
+                limit: self.max_total_pixels,
+            });
+        }
+        // The linear texels stay for the run; the decoder's own buffer (its native layout)
+        // only while converting. Both are held before decoding; once the texture exists,
+        // only the linear texels stay charged.
+        let kept = texels * KEPT_BYTES_PER_TEXEL;
+        let working = self.budget.reserve(
+            || {
+                format!(
+                    "decoding the {name} ({width} × {height} texels, {} bytes per texel \
+                     while decoding, {KEPT_BYTES_PER_TEXEL} kept)",
+                    decoder.color_type().bytes_per_pixel()
+                )
+            },
+            kept.saturating_add(decoder.total_bytes()),
+        )?;
+        let image = DynamicImage::from_decoder(decoder)?;
+        let texels = linear_texels(&image);
+        drop(image);
+        drop(working);
+        self.budget.charge(
+            || format!("the {name} ({width} × {height} texels as linear RGB)"),
+            kept,
+        )?;
+        self.total_pixels += u64::from(width) * u64::from(height);
+        Ok(Texture {
+            width: width as usize,
+            height: height as usize,
+            texels,
+            wrap_u,
+            wrap_v,
+        })
+    }
 }
 
-fn decode_image(encoded: &[u8], max_pixels: u64) -> Result<DynamicImage, TextureError> {
-    let mut reader = ImageReader::new(Cursor::new(encoded))
-        .with_guessed_format()
-        .map_err(image::ImageError::IoError)?;
-    if reader.format().is_none() {
-        return Err(TextureError::UnknownFormat);
-    }
-    let mut limits = Limits::default();
-    // RGBA16 is the widest layout PNG or JPEG decode to: 8 bytes per texel.
-    limits.max_alloc = Some(max_pixels.saturating_mul(8).max(1 << 20));
-    reader.limits(limits);
-    let decoder = reader.into_decoder()?;
-    let (width, height) = decoder.dimensions();
-    if width == 0 || height == 0 {
-        return Err(TextureError::Empty);
-    }
-    if u64::from(width) * u64::from(height) > max_pixels {
-        return Err(TextureError::TooLarge {
-            width,
-            height,
-            limit: max_pixels,
-        });
-    }
-    Ok(DynamicImage::from_decoder(decoder)?)
-}
-
-/// sRGB-encoded samples → linear RGB, keeping 16-bit precision where the file has it.
+/// sRGB-encoded samples → linear RGB, keeping 16-bit precision where the file has it, read
+/// from the decoder's own layout (no second, converted copy of the image).
 fn linear_texels(image: &DynamicImage) -> Vec<[f32; 3]> {
-    let sixteen_bit = matches!(
-        image,
-        DynamicImage::ImageLuma16(_)
-            | DynamicImage::ImageLumaA16(_)
-            | DynamicImage::ImageRgb16(_)
-            | DynamicImage::ImageRgba16(_)
-    );
-    if sixteen_bit {
-        image
-            .to_rgb16()
+    let decode16 = |c: u16| srgb::decode(f32::from(c) / 65535.0);
+    match image {
+        DynamicImage::ImageLuma8(b) => b.pixels().map(|p| [srgb::decode_u8(p.0[0]); 3]).collect(),
+        DynamicImage::ImageLumaA8(b) => b.pixels().map(|p| [srgb::decode_u8(p.0[0]); 3]).collect(),
+        DynamicImage::ImageRgb8(b) => b.pixels().map(|p| p.0.map(srgb::decode_u8)).collect(),
+        DynamicImage::ImageRgba8(b) => b
             .pixels()
-            .map(|p| p.0.map(|c| srgb::decode(f32::from(c) / 65535.0)))
-            .collect()
-    } else {
-        image
+            .map(|p| [p.0[0], p.0[1], p.0[2]].map(srgb::decode_u8))
+            .collect(),
+        DynamicImage::ImageLuma16(b) => b.pixels().map(|p| [decode16(p.0[0]); 3]).collect(),
+        DynamicImage::ImageLumaA16(b) => b.pixels().map(|p| [decode16(p.0[0]); 3]).collect(),
+        DynamicImage::ImageRgb16(b) => b.pixels().map(|p| p.0.map(decode16)).collect(),
+        DynamicImage::ImageRgba16(b) => b
+            .pixels()
+            .map(|p| [p.0[0], p.0[1], p.0[2]].map(decode16))
+            .collect(),
+        // Float layouts do not come out of PNG or JPEG; convert like any other.
+        other => other
             .to_rgb8()
             .pixels()
             .map(|p| p.0.map(srgb::decode_u8))
-            .collect()
+            .collect(),
     }
 }
 
@@ -106,6 +188,24 @@ fn linear_texels(image: &DynamicImage) -> Vec<[f32; 3]> {
 mod tests {
     use super::*;
     use image::{ImageBuffer, ImageFormat, Rgb};
+
+    fn decode_texture(
+        encoded: &[u8],
+        max_pixels: u64,
+        wrap_u: Wrap,
+        wrap_v: Wrap,
+    ) -> Result<Texture, TextureError> {
+        let options = LoadOptions {
+            max_texture_pixels: max_pixels,
+            ..LoadOptions::default()
+        };
+        TextureDecoder::new(&options, &MemoryBudget::new(1 << 30)).decode(
+            "texture t.png",
+            encoded,
+            wrap_u,
+            wrap_v,
+        )
+    }
 
     fn png(image: &DynamicImage) -> Vec<u8> {
         let mut bytes = Vec::new();
@@ -145,5 +245,51 @@ mod tests {
         assert!(matches!(err, TextureError::UnknownFormat), "{err}");
         let truncated = &bytes[..bytes.len() / 2];
         assert!(decode_texture(truncated, 64, Wrap::Repeat, Wrap::Repeat).is_err());
+    }
+
+    /// Reproducer 7 of issue #15: the limits applied per image only, so three maximal
+    /// textures took 3.2 GB. The total over a model and the run's budget bound them now.
+    #[test]
+    fn textures_are_bounded_in_total_and_by_the_budget() {
+        let img = ImageBuffer::from_fn(8, 8, |_, _| Rgb([9u16; 3]));
+        let bytes = png(&DynamicImage::ImageRgb16(img));
+        let options = LoadOptions {
+            max_texture_pixels: 64,
+            max_total_texture_pixels: 128,
+            ..LoadOptions::default()
+        };
+        let budget = MemoryBudget::new(1 << 20);
+        let mut decoder = TextureDecoder::new(&options, &budget);
+        for _ in 0..2 {
+            decoder
+                .decode("texture a.png", &bytes, Wrap::Repeat, Wrap::Repeat)
+                .expect("within the total");
+        }
+        // Only the linear texels stay charged, not the decoder's working buffer.
+        assert_eq!(budget.used(), 2 * 64 * KEPT_BYTES_PER_TEXEL);
+        let err = decoder
+            .decode("texture c.png", &bytes, Wrap::Repeat, Wrap::Repeat)
+            .unwrap_err();
+        assert!(
+            matches!(err, TextureError::TotalTooLarge { used: 128, .. }),
+            "{err}"
+        );
+
+        // The budget, over all textures: room for the first texture's texels and working
+        // buffer, not for a second one's.
+        let budget = MemoryBudget::new(64 * KEPT_BYTES_PER_TEXEL + 64 * 6 + 100);
+        let mut decoder = TextureDecoder::new(&LoadOptions::default(), &budget);
+        decoder
+            .decode("texture a.png", &bytes, Wrap::Repeat, Wrap::Repeat)
+            .expect("fits");
+        let err = decoder
+            .decode("texture b.png", &bytes, Wrap::Repeat, Wrap::Repeat)
+            .unwrap_err();
+        let text = err.to_string();
+        assert!(matches!(err, TextureError::Budget(_)), "{text}");
+        assert!(
+            text.contains("texture b.png") && text.contains("--memory-limit"),
+            "{text}"
+        );
     }
 }
