@@ -239,15 +239,13 @@ pub fn prepare_with_budget(
             settings.width as f64 / p.width as f64
         ));
     }
-    // One budget for all the models, so that their totals add up (the run's budget is to be
-    // plumbed in from `--memory-limit`).
-    let budget = crate::budget::MemoryBudget::for_machine();
+    // The run's budget for all the models, so that their totals add up.
     for spec in &scene.meshes {
         let options = LoadOptions {
             obj_up_axis: spec.up_axis,
             ..Default::default()
         };
-        let mut model = load_model(&spec.path, &options, &budget)?;
+        let mut model = load_model(&spec.path, &options, budget)?;
         let site_from_model = spec.placement.site_from_model();
         for mesh in &mut model.meshes {
             mesh.transform(&site_from_model);
