@@ -389,8 +389,14 @@ pub fn frame_lighting(scene: &Scene) -> Result<Lighting, RenderError> {
 
 /// Reads the soundings and the shoreline of a `[bathymetry]` block and triangulates them.
 pub fn load_bathymetry(spec: &BathymetrySpec) -> Result<Tin, RenderError> {
-    let soundings = load_soundings(&spec.soundings)?;
-    let shoreline = spec.shoreline.as_deref().map(load_shoreline).transpose()?;
+    // Until the run's budget is plumbed in from `--memory-limit`.
+    let budget = crate::budget::MemoryBudget::for_machine();
+    let soundings = load_soundings(&spec.soundings, &budget)?;
+    let shoreline = spec
+        .shoreline
+        .as_deref()
+        .map(|path| load_shoreline(path, &budget))
+        .transpose()?;
     Ok(build_tin(
         &soundings,
         shoreline.as_ref(),
@@ -399,6 +405,7 @@ pub fn load_bathymetry(spec: &BathymetrySpec) -> Result<Tin, RenderError> {
             datum_offset_m: spec.datum_offset_m,
             merge_tolerance_m: spec.merge_tolerance_m,
         },
+        &budget,
     )?)
 }
 

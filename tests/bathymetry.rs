@@ -7,6 +7,7 @@ use aquatint::bathymetry::{
     BathymetryError, BathymetryOptions, BottomIntersector, Polyline, Shoreline, Sounding,
     SoundingSet, Tin, ValueKind, build_tin, grid_covering, resample,
 };
+use aquatint::budget::MemoryBudget;
 use glam::{DVec2, DVec3};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
@@ -91,7 +92,13 @@ fn paraboloid_lake(ring_vertices: usize, soundings_inside: usize) -> Tin {
         .map(|p| (p.x, p.y, paraboloid(p)))
         .collect();
     let shore = shoreline(vec![ring(circle(DVec2::ZERO, LAKE_R, ring_vertices), 1)]);
-    build_tin(&soundings(&points), Some(&shore), &options()).expect("lake builds")
+    build_tin(
+        &soundings(&points),
+        Some(&shore),
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .expect("lake builds")
 }
 
 fn corners(tin: &Tin, t: &[u32; 3]) -> [DVec2; 3] {
@@ -208,7 +215,13 @@ fn cells_on_shared_edges_are_neither_missed_nor_doubled() {
             points.push((x as f64, y as f64, 1.0 + x as f64));
         }
     }
-    let tin = build_tin(&soundings(&points), None, &options()).expect("tin");
+    let tin = build_tin(
+        &soundings(&points),
+        None,
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .expect("tin");
     // Cells of 0.5 m whose centres land on every vertex, edge midpoint and face centre.
     let grid = resample(&tin, DVec2::new(-0.25, 4.25), 0.5, 9, 9).expect("grid");
     for row in 0..9 {
@@ -238,7 +251,13 @@ fn star_lake() -> (Tin, Vec<DVec2>) {
         .map(|p| (p.x, p.y, 5.0 - p.length() / 25.0))
         .collect();
     let shore = shoreline(vec![ring(star.clone(), 1)]);
-    let tin = build_tin(&soundings(&points), Some(&shore), &options()).expect("star lake");
+    let tin = build_tin(
+        &soundings(&points),
+        Some(&shore),
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .expect("star lake");
     (tin, star)
 }
 
@@ -361,7 +380,13 @@ fn lake_with_island() -> Tin {
         ring(circle(DVec2::ZERO, LAKE_R, 128), 1),
         ring(circle(island_centre, 20.0, 64), 130),
     ]);
-    build_tin(&soundings(&points), Some(&shore), &options()).expect("lake with island")
+    build_tin(
+        &soundings(&points),
+        Some(&shore),
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .expect("lake with island")
 }
 
 #[test]
@@ -412,7 +437,13 @@ fn slope_tin(s: f64) -> Tin {
         .into_iter()
         .map(|p| (p.x + 110.0, p.y, s * (p.x + 110.0)))
         .collect();
-    build_tin(&soundings(&points), None, &options()).expect("slope")
+    build_tin(
+        &soundings(&points),
+        None,
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .expect("slope")
 }
 
 /// Derivation of the flat-bottom error on a slope. Let the depth grow along +x as
@@ -563,7 +594,13 @@ fn fewer_than_three_points_is_an_error_naming_the_file() {
         vec![(0.0, 0.0, 1.0), (1.0, 0.0, 1.0)],
     ] {
         let n = points.len();
-        let e = build_tin(&soundings(&points), None, &options()).unwrap_err();
+        let e = build_tin(
+            &soundings(&points),
+            None,
+            &options(),
+            &MemoryBudget::for_machine(),
+        )
+        .unwrap_err();
         assert!(matches!(e, BathymetryError::TooFewPoints { distinct, .. } if distinct == n));
         assert!(e.to_string().starts_with("survey.xyz: only"), "{e}");
     }
@@ -572,6 +609,7 @@ fn fewer_than_three_points_is_an_error_naming_the_file() {
         &soundings(&[(0.0, 0.0, 1.0), (0.0, 0.0, 2.0), (1.0, 1.0, 1.0)]),
         None,
         &options(),
+        &MemoryBudget::for_machine(),
     )
     .unwrap_err();
     assert!(
@@ -590,7 +628,13 @@ fn fewer_than_three_points_is_an_error_naming_the_file() {
 #[test]
 fn collinear_points_are_an_error() {
     let transect: Vec<(f64, f64, f64)> = (0..20).map(|i| (i as f64, 2.0 * i as f64, 1.0)).collect();
-    let e = build_tin(&soundings(&transect), None, &options()).unwrap_err();
+    let e = build_tin(
+        &soundings(&transect),
+        None,
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .unwrap_err();
     assert!(
         matches!(e, BathymetryError::Collinear { distinct: 20, .. }),
         "{e}"
@@ -614,7 +658,13 @@ fn exact_duplicates_merge_to_the_mean_and_are_counted() {
             merge_tolerance_m: tolerance,
             ..options()
         };
-        let tin = build_tin(&soundings(&points), None, &options).expect("tin");
+        let tin = build_tin(
+            &soundings(&points),
+            None,
+            &options,
+            &MemoryBudget::for_machine(),
+        )
+        .expect("tin");
         assert_eq!(tin.report.merged, 2);
         assert_eq!(tin.positions.len(), 5);
         let centre = tin
@@ -632,7 +682,13 @@ fn near_duplicates_merge_within_the_tolerance_and_the_report_says_so() {
     let mut points = square_with_centre();
     points.push((5.004, 5.003, 8.0)); // 5 mm from the centre
     points.push((5.03, 5.0, 8.0)); // 3 cm: a point of its own
-    let tin = build_tin(&soundings(&points), None, &options()).expect("tin");
+    let tin = build_tin(
+        &soundings(&points),
+        None,
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .expect("tin");
     assert_eq!(tin.report.merged, 1);
     assert_eq!(tin.report.merge_tolerance_m, 0.01);
     assert_eq!(tin.positions.len(), 6);
@@ -642,7 +698,13 @@ fn near_duplicates_merge_within_the_tolerance_and_the_report_says_so() {
         merge_tolerance_m: 0.0,
         ..options()
     };
-    let tin = build_tin(&soundings(&points), None, &exact_only).expect("tin");
+    let tin = build_tin(
+        &soundings(&points),
+        None,
+        &exact_only,
+        &MemoryBudget::for_machine(),
+    )
+    .expect("tin");
     assert_eq!(tin.report.merged, 0);
     assert_eq!(tin.positions.len(), 7);
 }
@@ -658,7 +720,13 @@ fn self_crossing_shoreline_is_split_and_reported_without_panic() {
         .map(|(x, y)| DVec2::new(x, y))
         .to_vec();
     let shore = shoreline(vec![ring(bow_tie, 3)]);
-    let tin = build_tin(&soundings(&points), Some(&shore), &options()).expect("bow tie");
+    let tin = build_tin(
+        &soundings(&points),
+        Some(&shore),
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .expect("bow tie");
     assert!(tin.report.crossings_split >= 1, "{}", tin.report);
     assert_eq!(tin.report.crossing_polylines, vec!["line 3".to_owned()]);
     assert!(
@@ -680,7 +748,13 @@ fn self_crossing_shoreline_is_split_and_reported_without_panic() {
     let b =
         [(-10.0, -10.0), (40.0, -10.0), (40.0, 40.0), (-10.0, 40.0)].map(|(x, y)| DVec2::new(x, y));
     let shore = shoreline(vec![ring(a.to_vec(), 1), ring(b.to_vec(), 7)]);
-    let tin = build_tin(&soundings(&points), Some(&shore), &options()).expect("overlap");
+    let tin = build_tin(
+        &soundings(&points),
+        Some(&shore),
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .expect("overlap");
     assert_eq!(tin.report.crossings_split, 2, "{}", tin.report);
     assert_eq!(
         tin.report.crossing_polylines,
@@ -699,7 +773,13 @@ fn shoreline_outside_the_soundings_is_an_error_naming_the_ring() {
         .map(|p| (p.x, p.y, 2.0))
         .collect();
     let far = ring(circle(DVec2::new(200.0, 0.0), 20.0, 16), 7);
-    let e = build_tin(&soundings(&points), Some(&shoreline(vec![far])), &options()).unwrap_err();
+    let e = build_tin(
+        &soundings(&points),
+        Some(&shoreline(vec![far])),
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .unwrap_err();
     assert!(
         matches!(e, BathymetryError::WaterWithoutSoundings { .. }),
         "{e}"
@@ -716,6 +796,7 @@ fn shoreline_outside_the_soundings_is_an_error_naming_the_ring() {
         &soundings(&points),
         Some(&shoreline(vec![wide])),
         &options(),
+        &MemoryBudget::for_machine(),
     )
     .expect("tin");
     assert!(tin.report.shoreline_outside_hull > 10, "{}", tin.report);
@@ -733,7 +814,13 @@ fn contradictory_depths_are_clamped_and_reported_with_their_lines() {
     points.push((0.0, 5.0, -1.5)); // in the lake, "1.5 m above the level"
     let n = points.len();
     let shore = shoreline(vec![ring(circle(DVec2::ZERO, 40.0, 64), 1)]);
-    let tin = build_tin(&soundings(&points), Some(&shore), &options()).expect("tin");
+    let tin = build_tin(
+        &soundings(&points),
+        Some(&shore),
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .expect("tin");
     let r = &tin.report;
     assert_eq!(r.clamped_positive_land, 1, "{r}");
     assert_eq!(r.clamped_negative_water, 1, "{r}");
@@ -772,7 +859,13 @@ fn non_finite_values_are_refused_before_spade_sees_them() {
         } else {
             options
         };
-        let e = build_tin(&soundings(&points), None, &options).unwrap_err();
+        let e = build_tin(
+            &soundings(&points),
+            None,
+            &options,
+            &MemoryBudget::for_machine(),
+        )
+        .unwrap_err();
         let text = e.to_string();
         assert!(text.starts_with("survey.xyz: line 3: non-finite"), "{text}");
         assert!(text.contains(what), "{text}");
@@ -783,6 +876,7 @@ fn non_finite_values_are_refused_before_spade_sees_them() {
         &soundings(&square_with_centre()),
         Some(&shoreline(vec![ring(lake, 12)])),
         &options(),
+        &MemoryBudget::for_machine(),
     )
     .unwrap_err();
     assert!(
@@ -807,6 +901,7 @@ fn other_bad_input_gives_errors_not_panics() {
         &soundings(&square_with_centre()),
         Some(&shoreline(vec![two])),
         &options(),
+        &MemoryBudget::for_machine(),
     )
     .unwrap_err();
     assert!(
@@ -823,7 +918,13 @@ fn other_bad_input_gives_errors_not_panics() {
             merge_tolerance_m: tolerance,
             ..options()
         };
-        let e = build_tin(&soundings(&square_with_centre()), None, &bad).unwrap_err();
+        let e = build_tin(
+            &soundings(&square_with_centre()),
+            None,
+            &bad,
+            &MemoryBudget::for_machine(),
+        )
+        .unwrap_err();
         assert!(matches!(
             e,
             BathymetryError::InvalidOption {
@@ -832,15 +933,31 @@ fn other_bad_input_gives_errors_not_panics() {
             }
         ));
     }
-    // Coordinates beyond spade's range: its error, named, not a panic.
+    // Coordinates beyond spade's range: refused before spade sees them, naming the record.
     let huge: Vec<(f64, f64, f64)> = square_with_centre()
         .into_iter()
         .map(|(x, y, d)| (x * 1e62, y * 1e62, d))
         .collect();
-    let e = build_tin(&soundings(&huge), None, &options()).unwrap_err();
-    assert!(matches!(e, BathymetryError::Triangulation { .. }), "{e}");
+    let e = build_tin(
+        &soundings(&huge),
+        None,
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, BathymetryError::CoordinateOutOfRange { .. }),
+        "{e}"
+    );
+    assert!(e.to_string().contains("too large to triangulate"), "{e}");
     // Grids that cannot be made.
-    let tin = build_tin(&soundings(&square_with_centre()), None, &options()).expect("tin");
+    let tin = build_tin(
+        &soundings(&square_with_centre()),
+        None,
+        &options(),
+        &MemoryBudget::for_machine(),
+    )
+    .expect("tin");
     for (cell, w, h) in [
         (0.0, 10, 10),
         (f64::NAN, 10, 10),
@@ -874,7 +991,13 @@ fn elevations_and_the_datum_offset_give_depth_below_the_level() {
         datum_offset_m: -1.0,
         ..options()
     };
-    let tin = build_tin(&soundings(&points), None, &options).expect("tin");
+    let tin = build_tin(
+        &soundings(&points),
+        None,
+        &options,
+        &MemoryBudget::for_machine(),
+    )
+    .expect("tin");
     // …are 4 m below the level.
     assert!(tin.depth_m.iter().all(|&d| d == 4.0), "{:?}", tin.depth_m);
 }
@@ -896,6 +1019,7 @@ fn a_shoreline_of_open_lines_only_is_refused_not_read_as_all_water() {
         &soundings(&survey),
         Some(&shoreline(vec![coast])),
         &options(),
+        &MemoryBudget::for_machine(),
     )
     .unwrap_err();
     let message = e.to_string();

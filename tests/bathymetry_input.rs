@@ -5,6 +5,8 @@
 //! never a panic.
 
 use aquatint::bathymetry::survey::DepthGrid;
+use aquatint::budget::MemoryBudget;
+use aquatint::load::paths::InputError;
 use aquatint::load::{
     GeoTiffGrid, RasterType, SurveyLoadError, load_geotiff_grid, load_shoreline, load_soundings,
 };
@@ -49,7 +51,7 @@ fn checked_message(path: &Path, err: &SurveyLoadError) -> String {
 }
 
 fn soundings_err(path: &Path) -> (SurveyLoadError, String) {
-    match load_soundings(path) {
+    match load_soundings(path, &MemoryBudget::for_machine()) {
         Ok(set) => panic!("{} should not load, gave {set:?}", path.display()),
         Err(e) => {
             let text = checked_message(path, &e);
@@ -59,7 +61,7 @@ fn soundings_err(path: &Path) -> (SurveyLoadError, String) {
 }
 
 fn shoreline_err(path: &Path) -> (SurveyLoadError, String) {
-    match load_shoreline(path) {
+    match load_shoreline(path, &MemoryBudget::for_machine()) {
         Ok(s) => panic!("{} should not load, gave {s:?}", path.display()),
         Err(e) => {
             let text = checked_message(path, &e);
@@ -87,7 +89,7 @@ fn xyz_with_comments_blank_lines_and_mixed_whitespace() {
          \n\
          500002 6100002 -1.5e0\n",
     );
-    let set = load_soundings(&path).expect("loads");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(set.source, path);
     assert_eq!(set.grid_width, None);
     assert_eq!(set.records_read, 3);
@@ -111,7 +113,7 @@ fn csv_header_finds_columns_by_name_in_any_order_and_ignores_extras() {
          2, 4.5, 21.0, 11.0, good\n\
          3, 5.5, 22.0, 12.0, poor\n",
     );
-    let set = load_soundings(&path).expect("loads");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(set.points.len(), 3);
     assert_eq!(set.points[1].position, DVec2::new(11.0, 21.0));
     assert_eq!(set.points[1].value, 4.5);
@@ -119,10 +121,10 @@ fn csv_header_finds_columns_by_name_in_any_order_and_ignores_extras() {
 
     // Short names and a header of unknown names (then the first three columns).
     let path = write(&dir, "short.csv", "E,N,Z\n1,2,3\n4,5,6\n7,8,9\n");
-    let set = load_soundings(&path).expect("loads");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(set.points[2].position, DVec2::new(7.0, 8.0));
     let path = write(&dir, "unknown.txt", "a b c\n1 2 3\n4 5 6\n7 8 9\n");
-    let set = load_soundings(&path).expect("loads");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(set.points[0].value, 3.0);
 }
 
@@ -130,7 +132,7 @@ fn csv_header_finds_columns_by_name_in_any_order_and_ignores_extras() {
 fn semicolon_and_tab_delimiters_are_detected() {
     let dir = scratch_dir("delimiters");
     let path = write(&dir, "semi.csv", "x;y;z\n1.5;2;3\n4;5;6\n7;8;9,25\n");
-    let set = load_soundings(&path).expect("loads");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(set.points[0].position.x, 1.5);
     assert_eq!(set.points[2].value, 9.25, "decimal comma read");
     let path = write(
@@ -138,7 +140,7 @@ fn semicolon_and_tab_delimiters_are_detected() {
         "tab.txt",
         "lon\tlat\televation\n1\t2\t3\n4\t5\t6\n7\t8\t9\n",
     );
-    let set = load_soundings(&path).expect("loads");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(set.points[1].position, DVec2::new(4.0, 5.0));
     assert_eq!(set.points[1].value, 6.0);
 }
@@ -151,7 +153,7 @@ fn bom_and_crlf_are_accepted() {
         "win.csv",
         "\u{feff}x,y,depth\r\n1,2,3\r\n4,5,6\r\n\r\n7,8,9\r\n",
     );
-    let set = load_soundings(&path).expect("loads");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(set.points.len(), 3);
     assert_eq!(set.points[2].record, 5);
     assert_eq!(set.points[2].value, 9.0);
@@ -165,7 +167,7 @@ fn non_finite_values_are_dropped_and_counted_with_their_lines() {
         "nan.xyz",
         "0 0 1\nnan 1 2\n1 0 NaN\n0 1 3\n1 1 inf\n2 2 -Infinity\n3 1 4\n",
     );
-    let set = load_soundings(&path).expect("loads");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(set.records_read, 7);
     assert_eq!(set.non_finite_dropped, 4);
     assert_eq!(set.first_non_finite, [2, 3, 5, 6]);
@@ -289,8 +291,11 @@ fn unknown_extension_missing_file_and_bad_utf8() {
         "{text}"
     );
     assert!(text.contains(".xyz") && text.contains(".tif"), "{text}");
-    let (e, _) = soundings_err(&dir.join("missing.xyz"));
-    assert!(matches!(e, SurveyLoadError::Io { .. }));
+    let (e, text) = soundings_err(&dir.join("missing.xyz"));
+    assert!(
+        matches!(e, SurveyLoadError::Input(InputError::NotFound { .. })),
+        "{text}"
+    );
     let (e, text) = soundings_err(&write(&dir, "latin1.xyz", b"0 0 1\n1 0 2\n0 1 3 \xe9\n"));
     assert!(matches!(e, SurveyLoadError::Line { line: 3, .. }), "{text}");
 }
@@ -316,7 +321,7 @@ fn a_large_file_keeps_file_order_and_line_numbers_across_chunks() {
         expected.push((line, i));
     }
     let path = write(&dir, "large.xyz", &text);
-    let set = load_soundings(&path).expect("loads");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(set.points.len(), expected.len());
     assert_eq!(set.non_finite_dropped, 120_000 - expected.len());
     for (point, &(line, i)) in set.points.iter().zip(&expected) {
@@ -399,7 +404,7 @@ fn pixel_is_area_centres_sit_half_a_cell_inside_the_tiepoint() {
             ..GeoTags::north_up(1000.0, 2000.0, 2.0)
         };
         write_geotiff::<colortype::Gray32Float>(&path, 3, 2, &ramp_f32(), &geo);
-        let set = load_soundings(&path).expect("loads");
+        let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
         assert_eq!(set.grid_width, Some(3));
         assert_eq!(set.records_read, 6);
         assert_eq!(set.points.len(), 6);
@@ -423,7 +428,7 @@ fn pixel_is_point_centres_sit_on_the_tiepoint() {
         ..GeoTags::north_up(1000.0, 2000.0, 2.0)
     };
     write_geotiff::<colortype::Gray32Float>(&path, 3, 2, &ramp_f32(), &geo);
-    let grid = load_geotiff_grid(&path).expect("loads");
+    let grid = load_geotiff_grid(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(grid.raster_type, RasterType::PixelIsPoint);
     assert_eq!(grid.cell_centre(0, 0), DVec2::new(1000.0, 2000.0));
     assert_eq!(grid.cell_centre(2, 1), DVec2::new(1004.0, 1998.0));
@@ -441,7 +446,7 @@ fn a_tiepoint_away_from_the_first_pixel_and_an_unrotated_transformation() {
         ..GeoTags::default()
     };
     write_geotiff::<colortype::Gray32Float>(&path, 3, 2, &ramp_f32(), &geo);
-    let grid = load_geotiff_grid(&path).expect("loads");
+    let grid = load_geotiff_grid(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(grid.cell_centre(0, 0), DVec2::new(981.0, 2009.0));
 
     // The same grid as a ModelTransformationTag without rotation (x = 2i + 980, y = −2j + 2010).
@@ -453,7 +458,7 @@ fn a_tiepoint_away_from_the_first_pixel_and_an_unrotated_transformation() {
         ..GeoTags::default()
     };
     write_geotiff::<colortype::Gray32Float>(&path, 3, 2, &ramp_f32(), &geo);
-    let grid = load_geotiff_grid(&path).expect("loads");
+    let grid = load_geotiff_grid(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(grid.cell_centre(0, 0), DVec2::new(981.0, 2009.0));
     assert_eq!(grid.cell_centre(2, 1), DVec2::new(985.0, 2007.0));
 }
@@ -464,15 +469,15 @@ fn float64_and_integer_grids_are_read() {
     let geo = GeoTags::north_up(0.0, 3.0, 1.0);
     let path = dir.join("f64.tif");
     write_geotiff::<colortype::Gray64Float>(&path, 2, 2, &[0.125, -1.5, 2.0, 1e-9], &geo);
-    let grid = load_geotiff_grid(&path).expect("f64");
+    let grid = load_geotiff_grid(&path, &MemoryBudget::for_machine()).expect("f64");
     assert_eq!(grid.values, [0.125, -1.5, 2.0, 1e-9]);
     let path = dir.join("i16.tif");
     write_geotiff::<colortype::GrayI16>(&path, 2, 2, &[-32768, -1, 0, 32767], &geo);
-    let grid = load_geotiff_grid(&path).expect("i16");
+    let grid = load_geotiff_grid(&path, &MemoryBudget::for_machine()).expect("i16");
     assert_eq!(grid.values, [-32768.0, -1.0, 0.0, 32767.0]);
     let path = dir.join("i32.tif");
     write_geotiff::<colortype::GrayI32>(&path, 2, 2, &[-70000, 1, 2, 3], &geo);
-    let grid = load_geotiff_grid(&path).expect("i32");
+    let grid = load_geotiff_grid(&path, &MemoryBudget::for_machine()).expect("i32");
     assert_eq!(grid.values, [-70000.0, 1.0, 2.0, 3.0]);
 }
 
@@ -488,7 +493,7 @@ fn no_data_cells_are_dropped_and_counted_as_non_finite() {
         ..GeoTags::north_up(0.0, 0.0, 1.0)
     };
     write_geotiff::<colortype::Gray32Float>(&path, 3, 2, &data, &geo);
-    let set = load_soundings(&path).expect("loads");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(set.records_read, 6);
     assert_eq!(set.non_finite_dropped, 2);
     assert_eq!(set.first_non_finite, [2, 5]);
@@ -502,7 +507,7 @@ fn no_data_cells_are_dropped_and_counted_as_non_finite() {
     };
     let path = dir.join("lowest.tif");
     write_geotiff::<colortype::Gray32Float>(&path, 3, 2, &data, &geo);
-    let grid = load_geotiff_grid(&path).expect("loads");
+    let grid = load_geotiff_grid(&path, &MemoryBudget::for_machine()).expect("loads");
     assert!(grid.values[1].is_nan() && grid.values[4].is_nan());
     assert_eq!(grid.values.iter().filter(|v| v.is_nan()).count(), 2);
 
@@ -514,7 +519,7 @@ fn no_data_cells_are_dropped_and_counted_as_non_finite() {
     };
     let path = dir.join("inexact.tif");
     write_geotiff::<colortype::Gray32Float>(&path, 3, 2, &data, &geo);
-    let set = load_soundings(&path).expect("loads");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(set.first_non_finite, [2, 5]);
 
     // Integer no-data.
@@ -524,7 +529,7 @@ fn no_data_cells_are_dropped_and_counted_as_non_finite() {
     };
     let path = dir.join("int.tif");
     write_geotiff::<colortype::GrayI16>(&path, 2, 2, &[0, 5, 6, 7], &geo);
-    let set = load_soundings(&path).expect("loads");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!((set.points.len(), set.non_finite_dropped), (3, 1));
 
     // All no-data: too few points.
@@ -626,14 +631,14 @@ fn truncated_and_corrupt_tiffs_are_errors_not_panics() {
         &GeoTags::north_up(0.0, 0.0, 1.0),
     );
     let bytes = fs::read(&good).unwrap();
-    assert!(load_soundings(&good).is_ok());
+    assert!(load_soundings(&good, &MemoryBudget::for_machine()).is_ok());
     let path = dir.join("cut.tif");
     let mut failures = 0;
     let mut cuts = 0;
     for cut in (0..bytes.len()).step_by(13) {
         fs::write(&path, &bytes[..cut]).unwrap();
         cuts += 1;
-        if let Err(e) = load_soundings(&path) {
+        if let Err(e) = load_soundings(&path, &MemoryBudget::for_machine()) {
             checked_message(&path, &e);
             failures += 1;
         }
@@ -646,7 +651,7 @@ fn truncated_and_corrupt_tiffs_are_errors_not_panics() {
         let mut bad = bytes.clone();
         bad[position] ^= 0xa5;
         fs::write(&path, &bad).unwrap();
-        if let Err(e) = load_soundings(&path) {
+        if let Err(e) = load_soundings(&path, &MemoryBudget::for_machine()) {
             checked_message(&path, &e);
         }
     }
@@ -697,9 +702,14 @@ fn a_grid_claiming_a_huge_size_is_refused_without_allocating_it() {
     // One strip for all rows, so that the strip count still matches the one strip written.
     patch_tag(&mut bytes, 278, 200_000);
     fs::write(&path, &bytes).unwrap();
+    // As soundings, the cells' triangulation is over any budget: refused by the budget,
+    // before decoding. As a bare grid, by the decoder's own limit.
     let (e, text) = soundings_err(&path);
-    assert!(matches!(e, SurveyLoadError::Grid { .. }), "{text}");
-    assert!(text.contains("256 MiB"), "{text}");
+    assert!(matches!(e, SurveyLoadError::Budget { .. }), "{text}");
+    assert!(text.contains("40 000 000 000 cells"), "{text}");
+    let e = load_geotiff_grid(&path, &MemoryBudget::new(u64::MAX)).unwrap_err();
+    assert!(matches!(e, SurveyLoadError::Grid { .. }), "{e}");
+    assert!(e.to_string().contains("256 MiB"), "{e}");
 }
 
 // ---------------------------------------------------------------------------------------
@@ -734,7 +744,8 @@ fn the_depth_geotiff_reads_back_with_values_nan_and_georeferencing() {
     let grid = bay_grid();
     write_depth_geotiff(&path, &grid).expect("writes");
 
-    let back: GeoTiffGrid = load_geotiff_grid(&path).expect("reads back");
+    let back: GeoTiffGrid =
+        load_geotiff_grid(&path, &MemoryBudget::for_machine()).expect("reads back");
     assert_eq!((back.width, back.height), (grid.width, grid.height));
     assert_eq!(back.raster_type, RasterType::PixelIsArea);
     assert!(back.nodata.is_some_and(f64::is_nan));
@@ -749,7 +760,7 @@ fn the_depth_geotiff_reads_back_with_values_nan_and_georeferencing() {
             assert_eq!(back.cell_centre(col, row), grid.cell_centre(col, row));
         }
     }
-    let set = load_soundings(&path).expect("as soundings");
+    let set = load_soundings(&path, &MemoryBudget::for_machine()).expect("as soundings");
     let nan_count = grid.depth_m.iter().filter(|v| v.is_nan()).count();
     assert_eq!(set.non_finite_dropped, nan_count);
     assert_eq!(set.points.len(), grid.depth_m.len() - nan_count);
@@ -807,7 +818,7 @@ fn the_world_file_holds_the_north_west_pixel_centre() {
         [2.5, 0.0, 0.0, -2.5, 512_000.0 + 1.25, 6_170_250.0 - 1.25]
     );
     // The world file and the GeoTIFF agree on where pixel (0, 0) is.
-    let back = load_geotiff_grid(&path).unwrap();
+    let back = load_geotiff_grid(&path, &MemoryBudget::for_machine()).unwrap();
     assert_eq!(back.cell_centre(0, 0), DVec2::new(numbers[4], numbers[5]));
 }
 
@@ -852,7 +863,7 @@ fn csv_rings_are_separated_by_blank_lines_and_closed() {
          60,40\n\
          50,60\n",
     );
-    let shore = load_shoreline(&path).expect("loads");
+    let shore = load_shoreline(&path, &MemoryBudget::for_machine()).expect("loads");
     assert!(!shore.records_are_features);
     assert_eq!(shore.lines.len(), 2);
     let outer = &shore.lines[0];
@@ -866,7 +877,7 @@ fn csv_rings_are_separated_by_blank_lines_and_closed() {
 
     // No header, whitespace, CRLF; a bow-tie (self-crossing) ring is not rejected here.
     let path = write(&dir, "bowtie.txt", "0 0\r\n1 1\r\n1 0\r\n0 1\r\n");
-    let shore = load_shoreline(&path).expect("loads");
+    let shore = load_shoreline(&path, &MemoryBudget::for_machine()).expect("loads");
     assert_eq!(shore.lines[0].points.len(), 4);
 }
 
@@ -925,7 +936,7 @@ fn geojson_features_of_every_supported_geometry() {
   ]
 }"#,
     );
-    let shore = load_shoreline(&path).expect("loads");
+    let shore = load_shoreline(&path, &MemoryBudget::for_machine()).expect("loads");
     assert!(shore.records_are_features);
     let summary: Vec<(usize, bool, usize)> = shore
         .lines
@@ -953,13 +964,19 @@ fn geojson_features_of_every_supported_geometry() {
         "one.json",
         r#"{"type": "Feature", "geometry": {"type": "Polygon", "coordinates": [[[0,0],[1,0],[1,1],[0,0]]]}}"#,
     );
-    assert_eq!(load_shoreline(&path).unwrap().lines[0].record, 1);
+    assert_eq!(
+        load_shoreline(&path, &MemoryBudget::for_machine())
+            .unwrap()
+            .lines[0]
+            .record,
+        1
+    );
     let path = write(
         &dir,
         "bare.geojson",
         "\u{feff}{\"type\": \"LineString\", \"coordinates\": [[0,0],[3,4]]}",
     );
-    let shore = load_shoreline(&path).expect("BOM accepted");
+    let shore = load_shoreline(&path, &MemoryBudget::for_machine()).expect("BOM accepted");
     assert!(!shore.lines[0].closed);
 }
 

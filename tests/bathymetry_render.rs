@@ -206,7 +206,9 @@ fn depthmap_writes_the_map_and_a_georeferenced_depth_grid() {
     );
     // The grid reads back with its georeferencing: every cell centre on the 4 m lattice,
     // the depth ≥ 0 in water and NaN on land, and the world file's numbers agree.
-    let grid = aquatint::load::load_geotiff_grid(&raw).unwrap();
+    let grid =
+        aquatint::load::load_geotiff_grid(&raw, &aquatint::budget::MemoryBudget::for_machine())
+            .unwrap();
     let finite: Vec<f64> = grid
         .values
         .iter()

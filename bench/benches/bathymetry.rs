@@ -7,6 +7,7 @@ use aquatint::bathymetry::{
     BathymetryOptions, BottomIntersector, Polyline, Shoreline, Sounding, SoundingSet, Tin,
     build_tin, resample,
 };
+use aquatint::budget::MemoryBudget;
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
@@ -73,14 +74,28 @@ fn survey(n: usize, ring_vertices: usize) -> (SoundingSet, Shoreline) {
 fn build(c: &mut Criterion) {
     let (soundings, shore) = survey(1_000_000, 10_000);
     let options = BathymetryOptions::default();
-    let tin = build_tin(&soundings, Some(&shore), &options).unwrap();
+    let tin = build_tin(
+        &soundings,
+        Some(&shore),
+        &options,
+        &MemoryBudget::for_machine(),
+    )
+    .unwrap();
     eprintln!("{}", tin.report);
     let mut group = c.benchmark_group("bathymetry");
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(30));
     group.bench_function("build_tin, 1 M soundings + 10 k-vertex shoreline", |b| {
-        b.iter(|| build_tin(black_box(&soundings), Some(&shore), &options).unwrap())
+        b.iter(|| {
+            build_tin(
+                black_box(&soundings),
+                Some(&shore),
+                &options,
+                &MemoryBudget::for_machine(),
+            )
+            .unwrap()
+        })
     });
     group.finish();
     use_tin(c, &tin);

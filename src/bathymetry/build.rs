@@ -11,12 +11,15 @@
 use super::classify::{FaceTopology, OUTSIDE, classify};
 use super::error::BathymetryError;
 use super::hull::ConvexHull;
+use super::memory::charge_triangulation;
 use super::merge::{DepthPoint, MergedPoints, MergedVertex, VertexOrigin, merge_points};
 use super::options::BathymetryOptions;
 use super::report::{BuildReport, EXAMPLES};
 use super::spatial_order::morton_order;
 use super::survey::{Shoreline, SoundingSet};
 use super::tin::Tin;
+use crate::budget::MemoryBudget;
+use crate::messages::short;
 use glam::DVec2;
 use spade::handles::FixedVertexHandle;
 use spade::{ConstrainedDelaunayTriangulation, HasPosition, InsertionError, Point2, Triangulation};
@@ -29,12 +32,23 @@ use std::panic::{self, AssertUnwindSafe};
 /// Soundings lying on land stay vertices (they shape the land faces and the bottom rising
 /// under the shoreline) and are counted in the report; contradictory depths (a land sounding
 /// below the level, a water sounding above it) are set to 0 and reported with their records.
+///
+/// The memory the triangulation takes per point (`bathymetry::memory`) is charged to
+/// `budget` before anything is allocated for it.
 pub fn build_tin(
     soundings: &SoundingSet,
     shoreline: Option<&Shoreline>,
     options: &BathymetryOptions,
+    budget: &MemoryBudget,
 ) -> Result<Tin, BathymetryError> {
     check_options(options)?;
+    let shoreline_points: usize =
+        shoreline.map_or(0, |s| s.lines.iter().map(|l| l.points.len()).sum());
+    let _working = charge_triangulation(
+        &soundings.source,
+        soundings.points.len().saturating_add(shoreline_points),
+        budget,
+    )?;
     let depth_points = depth_points(soundings, options)?;
     if let Some(shore) = shoreline {
         check_shoreline_finite(shore)?;
@@ -66,6 +80,21 @@ pub fn build_tin(
                     kind: if closed { "ring" } else { "line" },
                     needed,
                     distinct: ids.len(),
+                });
+            }
+        }
+    }
+    if let Some(shore) = shoreline {
+        for (index, ids) in merged.polylines.iter().enumerate() {
+            let ring: Vec<DVec2> = ids
+                .iter()
+                .map(|&id| merged.vertices[id as usize].position)
+                .collect();
+            if shore.lines[index].closed && encloses_no_area(&ring) {
+                return Err(BathymetryError::ZeroAreaRing {
+                    path: shore.source.clone(),
+                    location: describe_line(index),
+                    vertices: ring.len(),
                 });
             }
         }
@@ -119,6 +148,7 @@ pub fn build_tin(
         0
     };
 
+    check_coordinate_range(&merged, soundings, shoreline)?;
     let vertices: Vec<CdtVertex> = merged
         .vertices
         .iter()
@@ -147,8 +177,8 @@ pub fn build_tin(
         return Err(BathymetryError::Collinear {
             path: soundings.source.clone(),
             distinct: triangulated.positions.len(),
-            first: format!("({:.3}, {:.3})", first.x, first.y),
-            last: format!("({:.3}, {:.3})", last.x, last.y),
+            first: format!("({}, {})", coordinate(first.x), coordinate(first.y)),
+            last: format!("({}, {})", coordinate(last.x), coordinate(last.y)),
         });
     }
 
@@ -360,6 +390,73 @@ fn depth_points(
             })
         })
         .collect()
+}
+
+/// Whether all of a ring's vertices lie on one line (up to rounding): such a ring encloses
+/// nothing. (A self-crossing ring, whose signed area may also vanish, is not degenerate:
+/// the triangulation splits it.)
+fn encloses_no_area(ring: &[DVec2]) -> bool {
+    let Some(&origin) = ring.first() else {
+        return true;
+    };
+    // Relative to the first vertex, so that georeferenced offsets do not swamp the products.
+    let far = ring
+        .iter()
+        .map(|&p| p - origin)
+        .max_by(|a, b| a.length_squared().total_cmp(&b.length_squared()))
+        .unwrap_or(DVec2::ZERO);
+    let scale = far.length_squared();
+    ring.iter()
+        .all(|&p| far.perp_dot(p - origin).abs() <= 1e-12 * scale)
+}
+
+/// A coordinate for a message: to the millimetre where that is short, else in short form.
+fn coordinate(x: f64) -> String {
+    if x.abs() < 1e9 {
+        format!("{x:.3}")
+    } else {
+        short(x)
+    }
+}
+
+/// Every coordinate within what spade can triangulate, checked before spade sees it so that
+/// the error names the file and record the value came from (a shoreline's 1e308 is the
+/// shoreline's fault), in words instead of spade's `TooLarge`.
+fn check_coordinate_range(
+    merged: &MergedPoints,
+    soundings: &SoundingSet,
+    shoreline: Option<&Shoreline>,
+) -> Result<(), BathymetryError> {
+    for v in &merged.vertices {
+        for (axis, value) in [("x", v.position.x), ("y", v.position.y)] {
+            let in_range = value.abs() <= spade::MAX_ALLOWED_VALUE
+                && (value == 0.0 || value.abs() >= spade::MIN_ALLOWED_VALUE);
+            if in_range {
+                continue;
+            }
+            let (path, location, whose) = match (v.origin, shoreline) {
+                (VertexOrigin::Shoreline { polyline }, Some(shore)) => (
+                    shore.source.clone(),
+                    describe_polyline(shore, shore.lines[polyline as usize].record),
+                    "a shoreline vertex",
+                ),
+                (VertexOrigin::Sounding { record, .. }, _) => (
+                    soundings.source.clone(),
+                    soundings.describe_record(record),
+                    "a sounding",
+                ),
+                _ => (soundings.source.clone(), "a vertex".to_owned(), "a vertex"),
+            };
+            return Err(BathymetryError::CoordinateOutOfRange {
+                path,
+                location,
+                axis,
+                whose,
+                value,
+            });
+        }
+    }
+    Ok(())
 }
 
 fn check_shoreline_finite(shore: &Shoreline) -> Result<(), BathymetryError> {

@@ -1,6 +1,8 @@
 //! The one error type of TIN building and resampling. Every variant that comes from a file
 //! names it (soundings or shoreline) and, where known, the record (line, cell or feature).
 
+use crate::budget::BudgetError;
+use crate::messages::short;
 use std::path::PathBuf;
 
 /// Why a TIN could not be built (or a grid resampled).
@@ -66,6 +68,18 @@ pub enum BathymetryError {
         distinct: usize,
     },
 
+    /// A closed ring whose vertices all lie on one line: it encloses no water, so the
+    /// triangulation would draw none there, silently.
+    #[error(
+        "{path}: {location}: the ring encloses no area (its {vertices} vertices lie on one \
+         line), so it holds no water; give the water's real outline or remove the ring"
+    )]
+    ZeroAreaRing {
+        path: PathBuf,
+        location: String,
+        vertices: usize,
+    },
+
     /// A water region enclosed by a shoreline ring holds no sounding, so its depth would be
     /// made up (0 everywhere). Usually the shoreline lies outside the survey.
     #[error(
@@ -86,6 +100,34 @@ pub enum BathymetryError {
         value: f64,
     },
 
+    /// A coordinate the triangulation cannot represent: larger in magnitude than spade's
+    /// range (about 3.2e60), or nonzero but closer to zero than 1.8e-43. Named with the file
+    /// and record it came from, shoreline or soundings.
+    #[error(
+        "{path}: {location}: the {axis} coordinate of {whose}, {}, {}",
+        short(*.value),
+        out_of_range(*.value)
+    )]
+    CoordinateOutOfRange {
+        path: PathBuf,
+        /// "line 12", "feature 2", "row 3, column 7"
+        location: String,
+        /// "x" or "y"
+        axis: &'static str,
+        /// "a shoreline vertex", "a sounding"
+        whose: &'static str,
+        value: f64,
+    },
+
+    /// The triangulation of this many points would take more memory than the run's budget
+    /// has left.
+    #[error("{path}: {source}")]
+    Budget {
+        path: PathBuf,
+        #[source]
+        source: BudgetError,
+    },
+
     /// spade refused the points (a coordinate out of its range) or failed unexpectedly.
     #[error("{path}: the triangulation failed: {message}")]
     Triangulation { path: PathBuf, message: String },
@@ -98,4 +140,21 @@ pub enum BathymetryError {
         cell_m: f64,
         problem: &'static str,
     },
+}
+
+/// Why spade cannot take `value`, in words.
+fn out_of_range(value: f64) -> String {
+    if value.abs() > spade::MAX_ALLOWED_VALUE {
+        format!(
+            "is too large to triangulate: coordinates must lie within ±{} (is the value a \
+             placeholder, or in another unit?)",
+            short(spade::MAX_ALLOWED_VALUE)
+        )
+    } else {
+        format!(
+            "is too close to zero to triangulate: a nonzero coordinate must be at least {} \
+             in magnitude (write 0 for zero)",
+            short(spade::MIN_ALLOWED_VALUE)
+        )
+    }
 }

@@ -232,7 +232,11 @@ pub(crate) fn parse_number(
         problem: if field.is_empty() {
             format!("field {} ({role}) is empty", index + 1)
         } else {
-            format!("field {} ({role}) is {field:?}, not a number", index + 1)
+            format!(
+                "field {} ({role}) is {}, not a number",
+                index + 1,
+                crate::messages::quote(field)
+            )
         },
     })
 }

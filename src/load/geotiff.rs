@@ -22,9 +22,21 @@
 //!
 //! The `tiff` crate is fed the whole file from memory under its default limits (a decoded
 //! image of at most 256 MiB, i.e. 64 Mi float32 cells), and fenced with `catch_unwind`.
+//! Before any cell is decoded, the cells the header declares are charged to the run's
+//! [`MemoryBudget`] (the decoded samples while converting, 8 bytes per cell kept), and a
+//! grid read as soundings is first checked against what its triangulation will take
+//! (`bathymetry::BYTES_PER_POINT` per cell): a 262 KB deflate file of 8192² cells is
+//! refused with the cell count, not triangulated until the allocator gives up.
+//!
+//! The `tiff` crate prints a `dbg!` line to stderr when an ASCII tag is longer than its
+//! decoding limit; the one ASCII tag read here (GDAL_NODATA) has its length checked first,
+//! so that line cannot appear.
 
+use super::paths::{self, Input, limits};
 use super::{SurveyLoadError, panic_message};
 use crate::bathymetry::survey::{Sounding, SoundingSet};
+use crate::budget::MemoryBudget;
+use crate::messages::short;
 use glam::DVec2;
 use std::io::Cursor;
 use std::path::Path;
@@ -66,25 +78,55 @@ impl GeoTiffGrid {
     }
 }
 
-/// Reads the GeoTIFF at `path` as a single-band grid with its georeferencing.
-pub fn load_geotiff_grid(path: &Path) -> Result<GeoTiffGrid, SurveyLoadError> {
-    let bytes = std::fs::read(path).map_err(|source| SurveyLoadError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| decode_grid(path, bytes)))
-        .unwrap_or_else(|payload| {
-            Err(SurveyLoadError::Internal {
-                path: path.to_owned(),
-                message: panic_message(payload.as_ref()),
-            })
+/// What a grid is read for: its cells become soundings (and a triangulation) or not.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum GridUse {
+    Grid,
+    Soundings,
+}
+
+/// Reads the GeoTIFF at `path` as a single-band grid with its georeferencing, charging
+/// its cells to `budget` before decoding them.
+pub fn load_geotiff_grid(
+    path: &Path,
+    budget: &MemoryBudget,
+) -> Result<GeoTiffGrid, SurveyLoadError> {
+    load_grid(path, budget, GridUse::Grid)
+}
+
+fn load_grid(
+    path: &Path,
+    budget: &MemoryBudget,
+    usage: GridUse,
+) -> Result<GeoTiffGrid, SurveyLoadError> {
+    let bytes = paths::read_input(path, &Input::named("the grid", limits::SURVEY), budget)?;
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        decode_grid(path, bytes, budget, usage)
+    }))
+    .unwrap_or_else(|payload| {
+        Err(SurveyLoadError::Internal {
+            path: path.to_owned(),
+            message: panic_message(payload.as_ref()),
         })
+    })
 }
 
 /// The grid's valid cells as soundings at the cell centres, in row-major order; record =
 /// row × width + column + 1.
-pub(crate) fn load_geotiff_soundings(path: &Path) -> Result<SoundingSet, SurveyLoadError> {
-    let grid = load_geotiff_grid(path)?;
+pub(crate) fn load_geotiff_soundings(
+    path: &Path,
+    budget: &MemoryBudget,
+) -> Result<SoundingSet, SurveyLoadError> {
+    let grid = load_grid(path, budget, GridUse::Soundings)?;
+    budget
+        .charge(
+            || format!("the soundings of {} grid cells", grid.values.len()),
+            (grid.values.len() * std::mem::size_of::<Sounding>()) as u64,
+        )
+        .map_err(|source| SurveyLoadError::Budget {
+            path: path.to_owned(),
+            source,
+        })?;
     let mut set = SoundingSet {
         source: path.to_owned(),
         points: Vec::with_capacity(grid.values.len()),
@@ -111,7 +153,12 @@ pub(crate) fn load_geotiff_soundings(path: &Path) -> Result<SoundingSet, SurveyL
     Ok(set)
 }
 
-fn decode_grid(path: &Path, bytes: Vec<u8>) -> Result<GeoTiffGrid, SurveyLoadError> {
+fn decode_grid(
+    path: &Path,
+    bytes: Vec<u8>,
+    budget: &MemoryBudget,
+    usage: GridUse,
+) -> Result<GeoTiffGrid, SurveyLoadError> {
     let grid_error = |problem: String| SurveyLoadError::Grid {
         path: path.to_owned(),
         problem,
@@ -122,6 +169,10 @@ fn decode_grid(path: &Path, bytes: Vec<u8>) -> Result<GeoTiffGrid, SurveyLoadErr
                 "{what}: the grid exceeds the TIFF decoder's limit of 256 MiB of decoded \
                  samples; crop or resample it"
             ),
+            // The crate says "12 samples per pixel" for 12 *bits* per sample.
+            tiff::TiffError::UnsupportedError(
+                tiff::TiffUnsupportedError::UnsupportedSampleDepth(bits),
+            ) => format!("{what}: {}", unsupported_bits(bits)),
             tiff::TiffError::UnsupportedError(e) => format!("{what}: {e}"),
             e => format!("{what}: {e} (is the file a complete TIFF?)"),
         })
@@ -148,8 +199,9 @@ fn decode_grid(path: &Path, bytes: Vec<u8>) -> Result<GeoTiffGrid, SurveyLoadErr
              depths or elevations can be read (extract the band first, e.g. gdal_translate -b 1)"
         )));
     }
-    match decoder.colortype() {
-        Ok(ColorType::Gray(_)) => {}
+    let bits = match decoder.colortype() {
+        Ok(ColorType::Gray(bits)) if matches!(bits, 8 | 16 | 32 | 64) => bits,
+        Ok(ColorType::Gray(bits)) => return Err(grid_error(unsupported_bits(bits))),
         Ok(ColorType::Palette(_)) => {
             return Err(grid_error(
                 "the image is a palette (colour-mapped) image, not a grid of values".to_owned(),
@@ -161,8 +213,46 @@ fn decode_grid(path: &Path, bytes: Vec<u8>) -> Result<GeoTiffGrid, SurveyLoadErr
             )));
         }
         Err(e) => return Err(tiff_error("unsupported pixel layout", e)),
-    }
+    };
 
+    // The cells the header declares, charged before one is decoded.
+    let cells = (width as u64).saturating_mul(height as u64);
+    let budget_error = |source| SurveyLoadError::Budget {
+        path: path.to_owned(),
+        source,
+    };
+    if usage == GridUse::Soundings {
+        let per_cell = u64::from(bits / 8)
+            + 8
+            + std::mem::size_of::<Sounding>() as u64
+            + crate::bathymetry::BYTES_PER_POINT;
+        budget
+            .check(
+                || {
+                    format!(
+                        "the {width} × {height} grid ({} cells) as soundings and their \
+                         triangulation",
+                        super::error::group(cells)
+                    )
+                },
+                cells.saturating_mul(per_cell),
+            )
+            .map_err(budget_error)?;
+    }
+    let describe = || {
+        format!(
+            "the {width} × {height} grid ({} cells)",
+            super::error::group(cells)
+        )
+    };
+    budget
+        .charge(describe, cells.saturating_mul(8))
+        .map_err(budget_error)?;
+    let samples = budget
+        .reserve(describe, cells.saturating_mul(u64::from(bits / 8)))
+        .map_err(budget_error)?;
+
+    check_nodata_length(&mut decoder).map_err(grid_error)?;
     let nodata = read_nodata(&mut decoder).map_err(grid_error)?;
     let raster_type = read_raster_type(&mut decoder).map_err(grid_error)?;
     let (raster_origin, step) = read_georeferencing(&mut decoder).map_err(grid_error)?;
@@ -171,6 +261,7 @@ fn decode_grid(path: &Path, bytes: Vec<u8>) -> Result<GeoTiffGrid, SurveyLoadErr
         .read_image()
         .map_err(|e| tiff_error("cannot decode the image data", e))?;
     let values = values_as_f64(decoded, nodata).map_err(grid_error)?;
+    drop(samples);
     if values.len() != width * height {
         return Err(grid_error(format!(
             "the image data holds {} values, not {width} × {height}",
@@ -193,6 +284,33 @@ fn decode_grid(path: &Path, bytes: Vec<u8>) -> Result<GeoTiffGrid, SurveyLoadErr
     })
 }
 
+/// "12 bits per sample": what the `tiff` crate calls "12 samples per pixel".
+fn unsupported_bits(bits: u8) -> String {
+    format!(
+        "the grid has {bits} bits per sample; only 8, 16, 32 and 64 bits per sample can be \
+         read (convert it, e.g. gdal_translate -ot Float32)"
+    )
+}
+
+/// Refuses a GDAL_NODATA tag too long to be a number before the `tiff` crate reads it:
+/// past its decoding limit the crate prints a `dbg!` line to stderr.
+fn check_nodata_length(decoder: &mut Decoder<Cursor<Vec<u8>>>) -> Result<(), String> {
+    /// Far longer than any number's text.
+    const MAX_CHARACTERS: u64 = 1024;
+    let Some(ifd) = decoder.ifd_pointer() else {
+        return Ok(());
+    };
+    let directory = decoder
+        .read_directory(ifd)
+        .map_err(|e| format!("cannot read the TIFF directory: {e}"))?;
+    match directory.get(Tag::GdalNodata).map(|entry| entry.count()) {
+        Some(count) if count > MAX_CHARACTERS => Err(format!(
+            "the GDAL_NODATA tag holds {count} characters, not a number"
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// The GDAL_NODATA value: ASCII, so "nan", "-9999", "-3.4028234663852886e+38".
 fn read_nodata(decoder: &mut Decoder<Cursor<Vec<u8>>>) -> Result<Option<f64>, String> {
     let Some(value) = decoder
@@ -205,10 +323,12 @@ fn read_nodata(decoder: &mut Decoder<Cursor<Vec<u8>>>) -> Result<Option<f64>, St
         .into_string()
         .map_err(|e| format!("the GDAL_NODATA tag is not text: {e}"))?;
     let trimmed = text.trim_matches(|c: char| c == '\0' || c.is_whitespace());
-    trimmed
-        .parse::<f64>()
-        .map(Some)
-        .map_err(|_| format!("the GDAL_NODATA tag is {trimmed:?}, not a number"))
+    trimmed.parse::<f64>().map(Some).map_err(|_| {
+        format!(
+            "the GDAL_NODATA tag is {}, not a number",
+            crate::messages::quote(trimmed)
+        )
+    })
 }
 
 /// GTRasterTypeGeoKey from the GeoKeyDirectoryTag; PixelIsArea when absent.
@@ -273,8 +393,10 @@ fn read_georeferencing(decoder: &mut Decoder<Cursor<Vec<u8>>>) -> Result<(DVec2,
         };
         if b != 0.0 || e != 0.0 {
             return Err(format!(
-                "the grid is rotated or sheared (ModelTransformationTag terms b = {b}, e = {e}); \
-                 only north-up grids can be read: resample it first (e.g. gdalwarp)"
+                "the grid is rotated or sheared (ModelTransformationTag terms b = {}, e = {}); \
+                 only north-up grids can be read: resample it first (e.g. gdalwarp)",
+                short(b),
+                short(e)
             ));
         }
         (DVec2::new(d, h), DVec2::new(a, f))
@@ -326,7 +448,10 @@ fn read_georeferencing(decoder: &mut Decoder<Cursor<Vec<u8>>>) -> Result<(DVec2,
     if !(origin.is_finite() && step.is_finite()) || step.x == 0.0 || step.y == 0.0 {
         return Err(format!(
             "the georeferencing is degenerate: origin ({}, {}), pixel step ({}, {})",
-            origin.x, origin.y, step.x, step.y
+            short(origin.x),
+            short(origin.y),
+            short(step.x),
+            short(step.y)
         ));
     }
     Ok((origin, step))

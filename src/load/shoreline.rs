@@ -26,13 +26,17 @@ use super::delimited::{
     Delimiter, LineKind, X_NAMES, Y_NAMES, decode_text, find_column, is_header, normalized_name,
     numbered_lines, parse_number,
 };
+use super::paths::{self, Input, limits};
 use crate::bathymetry::survey::{Polyline, Shoreline};
+use crate::budget::MemoryBudget;
 use glam::DVec2;
 use serde_json::Value;
 use std::path::Path;
 
-/// Loads the shoreline file at `path`, choosing the format by its extension (any case).
-pub fn load_shoreline(path: &Path) -> Result<Shoreline, SurveyLoadError> {
+/// Loads the shoreline file at `path`, choosing the format by its extension (any case),
+/// read through [`paths::read_input`]. (Its points are bounded by the file's size, which the
+/// read charges; their triangulation is charged by `build_tin`.)
+pub fn load_shoreline(path: &Path, budget: &MemoryBudget) -> Result<Shoreline, SurveyLoadError> {
     let extension = path
         .extension()
         .and_then(|e| e.to_str())
@@ -48,10 +52,11 @@ pub fn load_shoreline(path: &Path) -> Result<Shoreline, SurveyLoadError> {
             });
         }
     };
-    let bytes = std::fs::read(path).map_err(|source| SurveyLoadError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
+    let bytes = paths::read_input(
+        path,
+        &Input::named("the shoreline file", limits::SURVEY),
+        budget,
+    )?;
     let lines = if geojson {
         parse_geojson(path, &bytes)?
     } else {
@@ -198,7 +203,9 @@ fn parse_csv(path: &Path, text: &str) -> Result<Vec<Polyline>, SurveyLoadError> 
             return Err(line_error(
                 number,
                 format!(
-                    "the point ({x_field}, {y_field}) is not finite; a shoreline needs every point"
+                    "the point ({}, {}) is not finite; a shoreline needs every point",
+                    crate::messages::cut(x_field, crate::messages::MAX_QUOTED_CHARS),
+                    crate::messages::cut(y_field, crate::messages::MAX_QUOTED_CHARS)
                 ),
             ));
         }
@@ -410,8 +417,9 @@ fn line_string(positions: &Value, closed: bool, record: usize) -> Result<Polylin
             Some(Some(xy)) if xy.len() == 2 => points.push(DVec2::new(xy[0], xy[1])),
             _ => {
                 return Err(format!(
-                    "position {} is {position}, not [x, y] or [x, y, z]",
-                    i + 1
+                    "position {} is {}, not [x, y] or [x, y, z]",
+                    i + 1,
+                    crate::messages::cut(&position.to_string(), crate::messages::MAX_QUOTED_CHARS)
                 ));
             }
         }

@@ -17,7 +17,9 @@ use super::delimited::{
     Delimiter, LineKind, VALUE_NAMES, X_NAMES, Y_NAMES, classify, decode_text, find_column,
     is_header, normalized_name, parse_number,
 };
+use super::paths::{self, Input, limits};
 use crate::bathymetry::survey::{Sounding, SoundingSet};
+use crate::budget::MemoryBudget;
 use glam::DVec2;
 use rayon::prelude::*;
 use std::path::Path;
@@ -33,21 +35,41 @@ const CHUNK_BYTES: usize = 1 << 20;
 /// Loads the soundings file at `path`, choosing the format by its extension (any case):
 /// `.xyz`, `.csv`, `.txt` are text points; `.tif`, `.tiff` a single-band GeoTIFF grid (see
 /// [`super::geotiff`]). Fails when fewer than three finite points remain.
-pub fn load_soundings(path: &Path) -> Result<SoundingSet, SurveyLoadError> {
+///
+/// The file is read through [`paths::read_input`]; the points (at most one per line of a
+/// text file, one per cell of a grid) are charged to `budget` before they are parsed, after
+/// checking that their triangulation (`bathymetry::BYTES_PER_POINT` each) would fit too.
+pub fn load_soundings(path: &Path, budget: &MemoryBudget) -> Result<SoundingSet, SurveyLoadError> {
     let extension = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     let set = match extension.as_deref() {
         Some("xyz" | "csv" | "txt") => {
-            let bytes = std::fs::read(path).map_err(|source| SurveyLoadError::Io {
+            let input = Input::named("the soundings file", limits::SURVEY);
+            let bytes = paths::read_input(path, &input, budget)?;
+            let lines = bytes.iter().filter(|&&b| b == b'\n').count() as u64 + 1;
+            let budget_error = |source| SurveyLoadError::Budget {
                 path: path.to_owned(),
                 source,
-            })?;
+            };
+            let what = || format!("the soundings of {lines} lines and their triangulation");
+            budget
+                .check(
+                    what,
+                    lines.saturating_mul(crate::bathymetry::BYTES_PER_POINT),
+                )
+                .map_err(budget_error)?;
+            budget
+                .charge(
+                    || format!("the soundings of {lines} lines"),
+                    lines.saturating_mul(std::mem::size_of::<Sounding>() as u64),
+                )
+                .map_err(budget_error)?;
             let text = decode_text(path, bytes)?;
             parse_soundings(path, &text)?
         }
-        Some("tif" | "tiff") => super::geotiff::load_geotiff_soundings(path)?,
+        Some("tif" | "tiff") => super::geotiff::load_geotiff_soundings(path, budget)?,
         _ => {
             return Err(SurveyLoadError::UnsupportedFormat {
                 path: path.to_owned(),

@@ -6,6 +6,8 @@
 //! Corrections the loaders can make on their own (non-finite values dropped, a repeated
 //! closing point removed) are not errors: they are counted in the returned sets.
 
+use super::paths::InputError;
+use crate::budget::BudgetError;
 use std::path::PathBuf;
 
 /// Why a soundings, depth-grid or shoreline file could not be loaded.
@@ -17,6 +19,20 @@ pub enum SurveyLoadError {
         path: PathBuf,
         #[source]
         source: std::io::Error,
+    },
+
+    /// The file was refused by the input policy (`load::paths`): missing, a directory or
+    /// device, too large, or over the run's memory budget. The message starts with the path.
+    #[error(transparent)]
+    Input(#[from] InputError),
+
+    /// What the file declares (a grid's cells) would take more memory than the run's budget
+    /// has left.
+    #[error("{path}: {source}")]
+    Budget {
+        path: PathBuf,
+        #[source]
+        source: BudgetError,
     },
 
     /// The extension is none of the formats the loader knows.
