@@ -1063,3 +1063,224 @@ fn geojson_bad_input() {
     ));
     assert!(matches!(e, SurveyLoadError::NoData { .. }));
 }
+
+// ---------------------------------------------------------------------------------------
+// Issue #15: hostile survey inputs (reproducers 6, 8, 10 and 11 of the fuzz campaign)
+// ---------------------------------------------------------------------------------------
+
+/// A scratch directory removed again when the test ends, passed or failed.
+struct Scratch(PathBuf);
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Reproducer 6: a 262 KB deflate grid of 8192² cells was accepted, then the triangulation
+/// aborted. The header's cells are checked against the budget before one is decoded.
+#[test]
+fn reproducer_6_a_grid_too_large_to_triangulate_is_refused_before_decoding() {
+    let dir = Scratch(scratch_dir("issue15-grid"));
+    let path = dir.0.join("bay.tif");
+    write_geotiff::<colortype::Gray32Float>(
+        &path,
+        3,
+        2,
+        &ramp_f32(),
+        &GeoTags::north_up(0.0, 0.0, 1.0),
+    );
+    let mut bytes = fs::read(&path).unwrap();
+    patch_tag(&mut bytes, 256, 8192);
+    patch_tag(&mut bytes, 257, 8192);
+    patch_tag(&mut bytes, 278, 8192);
+    fs::write(&path, &bytes).unwrap();
+    let budget = MemoryBudget::new(4 << 30);
+    let e = load_soundings(&path, &budget).unwrap_err();
+    let text = checked_message(&path, &e);
+    assert!(matches!(e, SurveyLoadError::Budget { .. }), "{text}");
+    assert!(
+        text.contains("67 108 864 cells") && text.contains("--memory-limit"),
+        "{text}"
+    );
+    // Nothing but the file's bytes was charged.
+    assert_eq!(budget.used(), bytes.len() as u64);
+
+    // A small grid is charged its cells (8 bytes each as f64) and loads.
+    let small = dir.0.join("small.tif");
+    write_geotiff::<colortype::Gray32Float>(
+        &small,
+        3,
+        2,
+        &ramp_f32(),
+        &GeoTags::north_up(0.0, 0.0, 1.0),
+    );
+    let budget = MemoryBudget::new(1 << 20);
+    load_geotiff_grid(&small, &budget).expect("loads");
+    assert!(budget.used() >= fs::metadata(&small).unwrap().len() + 6 * 8);
+}
+
+/// The triangulation is charged per point by `build_tin`, naming the soundings file.
+#[test]
+fn the_triangulation_is_charged_to_the_budget() {
+    use aquatint::bathymetry::{BathymetryError, BathymetryOptions, build_tin};
+    let dir = Scratch(scratch_dir("issue15-tin"));
+    let path = write(&dir.0, "s.xyz", "0 0 1\n10 0 2\n0 10 3\n10 10 4\n5 5 5\n");
+    let set = load_soundings(&path, &MemoryBudget::new(1 << 20)).unwrap();
+    let e = build_tin(
+        &set,
+        None,
+        &BathymetryOptions::default(),
+        &MemoryBudget::new(1000),
+    )
+    .unwrap_err();
+    assert!(matches!(e, BathymetryError::Budget { .. }), "{e}");
+    let text = e.to_string();
+    assert!(
+        text.starts_with(&path.display().to_string()) && text.contains("5 points"),
+        "{text}"
+    );
+    let budget = MemoryBudget::new(1 << 20);
+    build_tin(&set, None, &BathymetryOptions::default(), &budget).expect("fits");
+    // The working memory is released, the kept part stays.
+    assert_eq!(
+        budget.used(),
+        5 * aquatint::bathymetry::KEPT_BYTES_PER_POINT
+    );
+}
+
+/// Reproducer 8 (survey): a symlink to /dev/zero or a directory as soundings, shoreline or
+/// grid is refused unread, and "does not exist" is kept for what does not exist.
+#[cfg(unix)]
+#[test]
+fn reproducer_8_survey_files_go_through_the_input_policy() {
+    let dir = Scratch(scratch_dir("issue15-paths"));
+    let budget = MemoryBudget::new(1 << 20);
+    for name in ["zero.xyz", "zero.tif", "zero.csv"] {
+        std::os::unix::fs::symlink("/dev/zero", dir.0.join(name)).unwrap();
+    }
+    fs::create_dir_all(dir.0.join("folder.xyz")).unwrap();
+    for (path, expected) in [
+        (dir.0.join("zero.xyz"), "a character device"),
+        (dir.0.join("zero.tif"), "a character device"),
+        (dir.0.join("folder.xyz"), "is a directory"),
+        (dir.0.join("gone.xyz"), "does not exist"),
+    ] {
+        let e = load_soundings(&path, &budget).unwrap_err();
+        assert!(matches!(e, SurveyLoadError::Input(_)), "{e}");
+        assert!(e.to_string().contains(expected), "{e}");
+    }
+    let e = load_shoreline(&dir.0.join("zero.csv"), &budget).unwrap_err();
+    assert!(e.to_string().contains("a character device"), "{e}");
+    let e = load_geotiff_grid(&dir.0.join("zero.tif"), &budget).unwrap_err();
+    assert!(e.to_string().contains("a character device"), "{e}");
+    assert_eq!(budget.used(), 0, "nothing was read");
+}
+
+/// Reproducer 10 (survey): a zero-area shoreline ring gave 0 water faces and no warning.
+#[test]
+fn reproducer_10_a_ring_enclosing_no_area_is_named() {
+    use aquatint::bathymetry::{BathymetryError, BathymetryOptions, build_tin};
+    let dir = Scratch(scratch_dir("issue15-ring"));
+    let soundings = write(&dir.0, "s.xyz", "0 0 1\n10 0 2\n0 10 3\n10 10 4\n5 5 5\n");
+    let shore = write(
+        &dir.0,
+        "shore.csv",
+        "x,y\n1,1\n9,1\n9,9\n1,9\n\n2,2\n4,4\n6,6\n",
+    );
+    let budget = MemoryBudget::new(1 << 20);
+    let set = load_soundings(&soundings, &budget).unwrap();
+    let shoreline = load_shoreline(&shore, &budget).unwrap();
+    let e = build_tin(
+        &set,
+        Some(&shoreline),
+        &BathymetryOptions::default(),
+        &budget,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, BathymetryError::ZeroAreaRing { vertices: 3, .. }),
+        "{e}"
+    );
+    let text = e.to_string();
+    assert!(
+        text.starts_with(&shore.display().to_string()) && text.contains("line 7"),
+        "{text}"
+    );
+}
+
+/// Reproducer 11: misleading messages.
+#[test]
+fn reproducer_11_messages_name_the_right_file_in_words_and_short() {
+    use aquatint::bathymetry::{BathymetryError, BathymetryOptions, build_tin};
+    let dir = Scratch(scratch_dir("issue15-messages"));
+    let budget = MemoryBudget::new(64 << 20);
+
+    // A shoreline's 1e308: blamed on the shoreline, its line, in words, in short form.
+    let soundings = write(&dir.0, "s.xyz", "0 0 1\n10 0 2\n0 10 3\n10 10 4\n5 5 5\n");
+    let shore = write(&dir.0, "shore.csv", "1,1\n9,1\n1e308,9\n1,9\n");
+    let set = load_soundings(&soundings, &budget).unwrap();
+    let shoreline = load_shoreline(&shore, &budget).unwrap();
+    let e = build_tin(
+        &set,
+        Some(&shoreline),
+        &BathymetryOptions::default(),
+        &budget,
+    )
+    .unwrap_err();
+    let text = e.to_string();
+    assert!(
+        matches!(e, BathymetryError::CoordinateOutOfRange { .. }),
+        "{text}"
+    );
+    assert!(
+        text.starts_with(&shore.display().to_string())
+            && text.contains("line 1")
+            && text.contains("1e308")
+            && text.contains("too large")
+            && !text.contains("TooLarge")
+            && text.len() < 300,
+        "{text}"
+    );
+
+    // A 10 MB bad value is not echoed whole.
+    let long = "x".repeat(10 << 20);
+    let path = write(&dir.0, "long.xyz", format!("0 0 1\n1 {long} 2\n"));
+    let (_, text) = soundings_err(&path);
+    assert!(text.len() < 300 && text.contains("characters"), "{text}");
+
+    // 12 bits per sample is named as bits, not samples.
+    let path = dir.0.join("twelve.tif");
+    write_geotiff::<colortype::Gray8>(
+        &path,
+        3,
+        2,
+        &[1, 2, 3, 4, 5, 6],
+        &GeoTags::north_up(0.0, 0.0, 1.0),
+    );
+    let mut bytes = fs::read(&path).unwrap();
+    patch_tag(&mut bytes, 258, 12);
+    fs::write(&path, &bytes).unwrap();
+    let (_, text) = soundings_err(&path);
+    assert!(
+        text.contains("12 bits per sample") && !text.contains("samples per pixel"),
+        "{text}"
+    );
+
+    // A GDAL_NODATA tag far too long for a number is refused before the TIFF crate reads
+    // it (past its limit the crate prints a dbg! line to stderr).
+    let path = dir.0.join("nodata.tif");
+    let nodata: &'static str = Box::leak("9".repeat(5000).into_boxed_str());
+    write_geotiff::<colortype::Gray32Float>(
+        &path,
+        3,
+        2,
+        &ramp_f32(),
+        &GeoTags {
+            nodata: Some(nodata),
+            ..GeoTags::north_up(0.0, 0.0, 1.0)
+        },
+    );
+    let (_, text) = soundings_err(&path);
+    assert!(text.contains("GDAL_NODATA tag holds 500"), "{text}");
+}
