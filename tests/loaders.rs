@@ -1209,7 +1209,7 @@ fn reproducer_7_textures_are_limited_in_total() {
         model
             .warnings
             .iter()
-            .any(|w| w.contains("c.png") && w.contains("limit of 8192 texels")),
+            .any(|w| w.contains("c.png") && w.contains("limit of 8 192 texels")),
         "{:?}",
         model.warnings
     );

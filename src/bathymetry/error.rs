@@ -121,12 +121,10 @@ pub enum BathymetryError {
 
     /// The triangulation of this many points would take more memory than the run's budget
     /// has left.
-    #[error("{path}: {source}")]
-    Budget {
-        path: PathBuf,
-        #[source]
-        source: BudgetError,
-    },
+    // The budget's message is printed in full here, so it is not also given as the source
+    // (the CLI would print it twice, once as "caused by").
+    #[error("{path}: {error}")]
+    Budget { path: PathBuf, error: BudgetError },
 
     /// spade refused the points (a coordinate out of its range) or failed unexpectedly.
     #[error("{path}: the triangulation failed: {message}")]

@@ -40,7 +40,7 @@ pub(crate) fn charge_triangulation<'b>(
     let points = points as u64;
     let error = |source| BathymetryError::Budget {
         path: path.to_path_buf(),
-        source,
+        error: source,
     };
     let what = || format!("the triangulation of {points} points");
     budget

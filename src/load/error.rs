@@ -38,12 +38,10 @@ pub enum LoadError {
     },
 
     /// What the file declares would take more memory than the run's budget has left.
-    #[error("{path}: {source}")]
-    Budget {
-        path: PathBuf,
-        #[source]
-        source: BudgetError,
-    },
+    // The budget's message is printed in full here, so it is not also given as the source
+    // (the CLI would print it twice, once as "caused by").
+    #[error("{path}: {error}")]
+    Budget { path: PathBuf, error: BudgetError },
 
     /// More geometry after instancing than one run draws, whatever the memory budget.
     #[error(

@@ -118,7 +118,7 @@ impl GeometryTotal {
             )
             .map_err(|source| LoadError::Budget {
                 path: path.to_path_buf(),
-                source,
+                error: source,
             })
     }
 }

@@ -125,7 +125,7 @@ pub(crate) fn load_geotiff_soundings(
         )
         .map_err(|source| SurveyLoadError::Budget {
             path: path.to_owned(),
-            source,
+            error: source,
         })?;
     let mut set = SoundingSet {
         source: path.to_owned(),
@@ -219,7 +219,7 @@ fn decode_grid(
     let cells = (width as u64).saturating_mul(height as u64);
     let budget_error = |source| SurveyLoadError::Budget {
         path: path.to_owned(),
-        source,
+        error: source,
     };
     if usage == GridUse::Soundings {
         let per_cell = u64::from(bits / 8)

@@ -51,7 +51,7 @@ pub fn load_soundings(path: &Path, budget: &MemoryBudget) -> Result<SoundingSet,
             let lines = bytes.iter().filter(|&&b| b == b'\n').count() as u64 + 1;
             let budget_error = |source| SurveyLoadError::Budget {
                 path: path.to_owned(),
-                source,
+                error: source,
             };
             let what = || format!("the soundings of {lines} lines and their triangulation");
             budget

@@ -28,12 +28,10 @@ pub enum SurveyLoadError {
 
     /// What the file declares (a grid's cells) would take more memory than the run's budget
     /// has left.
-    #[error("{path}: {source}")]
-    Budget {
-        path: PathBuf,
-        #[source]
-        source: BudgetError,
-    },
+    // The budget's message is printed in full here, so it is not also given as the source
+    // (the CLI would print it twice, once as "caused by").
+    #[error("{path}: {error}")]
+    Budget { path: PathBuf, error: BudgetError },
 
     /// The extension is none of the formats the loader knows.
     #[error(

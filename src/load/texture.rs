@@ -29,8 +29,10 @@ pub(crate) enum TextureError {
     #[error("image is {width} × {height} texels, more than the limit of {limit} texels")]
     TooLarge { width: u32, height: u32, limit: u64 },
     #[error(
-        "image is {width} × {height} texels, and the model's textures already hold {used}; \
-         together more than the limit of {limit} texels for all of one model's textures"
+        "image is {width} × {height} texels, and the model's textures already hold {}; \
+         together more than the limit of {} texels for all of one model's textures",
+        super::error::group(*.used),
+        super::error::group(*.limit)
     )]
     TotalTooLarge {
         width: u32,
