@@ -193,15 +193,66 @@ mod tests {
 
     #[test]
     fn every_distribution_is_one_at_the_zenith() {
-        // Hard cases #25 and #27.
+        // Hard cases #25 and #27. The zenith is approached as the renderer meets it: a
+        // direction a microradian from the zenith at several azimuths, its angle to the sun
+        // from the dot product of the two vectors (not the sun's zenith angle handed in), so
+        // a normalisation by the wrong angle, or a direction-dependent one, shows.
         for zs_deg in [0.0_f64, 30.0, 60.0, 85.0] {
             let zs = zs_deg.to_radians();
+            let sun = glam::DVec3::new(zs.sin(), 0.0, zs.cos());
             let mut skies = vec![CieDistribution::Clear, CieDistribution::Overcast];
             skies.extend((1..=15).map(|t| CieDistribution::general(t).unwrap()));
             for sky in skies {
-                let l = sky.relative_luminance(1.0, zs, zs);
-                assert!((l - 1.0).abs() < 1e-14, "{sky:?} at Zs = {zs_deg}°: {l}");
+                for k in 0..8 {
+                    let (theta, phi) = (1e-6_f64, k as f64 * PI / 4.0);
+                    let dir = glam::DVec3::new(
+                        theta.sin() * phi.cos(),
+                        theta.sin() * phi.sin(),
+                        theta.cos(),
+                    );
+                    let gamma = dir.dot(sun).clamp(-1.0, 1.0).acos();
+                    let l = sky.relative_luminance(dir.z, gamma, zs);
+                    assert!(
+                        (l - 1.0).abs() < 1e-5,
+                        "{sky:?} at Zs = {zs_deg}°, azimuth {phi}: {l}"
+                    );
+                }
             }
+        }
+    }
+
+    #[test]
+    fn the_zenith_normalisation_is_the_standards() {
+        // ISO 15469:2004 / CIE S 011, eq. (1): L_z ∝ φ(0)·f(Z_s), written out here with the
+        // standard's parameters for three types rather than through the tables above:
+        // type 1 (a, b, c, d, e) = (4, −0.7, 0, −1, 0), type 7 (0, −1, 5, −2.5, 0.3),
+        // type 12 (−1, −0.32, 10, −3, 0.45); and Kittler's clear sky,
+        // φ(0) = 1 − e^(−0.32), f(Z_s) = 0.91 + 10 e^(−3 Z_s) + 0.45 cos² Z_s.
+        let general = |(a, b, c, d, e): (f64, f64, f64, f64, f64), zs: f64| {
+            (1.0 + a * f64::exp(b))
+                * (1.0 + c * ((d * zs).exp() - (d * FRAC_PI_2).exp()) + e * zs.cos().powi(2))
+        };
+        for zs_deg in [0.0_f64, 30.0, 60.0, 85.0] {
+            let zs = zs_deg.to_radians();
+            for (t, parameters) in [
+                (1, (4.0, -0.7, 0.0, -1.0, 0.0)),
+                (7, (0.0, -1.0, 5.0, -2.5, 0.3)),
+                (12, (-1.0, -0.32, 10.0, -3.0, 0.45)),
+            ] {
+                let got = CieDistribution::general(t).unwrap().zenith_value(zs);
+                let want = general(parameters, zs);
+                assert!(
+                    (got - want).abs() < 1e-12 * want,
+                    "type {t}, Zs = {zs_deg}°: {got} vs {want}"
+                );
+            }
+            let kittler = (1.0 - f64::exp(-0.32))
+                * (0.91 + 10.0 * (-3.0 * zs).exp() + 0.45 * zs.cos().powi(2));
+            let got = CieDistribution::Clear.zenith_value(zs);
+            assert!(
+                (got - kittler).abs() < 1e-12 * kittler,
+                "{got} vs {kittler}"
+            );
         }
     }
 
