@@ -181,9 +181,26 @@ mod tests {
     use crate::scene::parse_scene;
     use std::path::Path;
 
+    /// A scene folder in the system's temp directory, removed when dropped, so also when a
+    /// test fails (the unwinding drops it).
+    struct Folder(PathBuf);
+
+    impl std::ops::Deref for Folder {
+        type Target = Path;
+        fn deref(&self) -> &Path {
+            &self.0
+        }
+    }
+
+    impl Drop for Folder {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
     /// A scene folder with a photo, a mask and a mesh file (the validator checks that they
     /// exist).
-    fn folder(name: &str) -> PathBuf {
+    fn folder(name: &str) -> Folder {
         let dir = std::env::temp_dir().join(format!(
             "aquatint-scene-photo-{name}-{}",
             std::process::id()
@@ -192,7 +209,7 @@ mod tests {
         for f in ["site.jpg", "water.png", "pier.obj"] {
             std::fs::write(dir.join(f), b"x").unwrap();
         }
-        dir
+        Folder(dir)
     }
 
     const CAMERA: &str = "[camera]\nposition_m = [0, 0, 2]\nlook_at_m = [0, 10, 0]\n";
