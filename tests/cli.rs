@@ -188,3 +188,108 @@ fn a_photo_of_the_wrong_shape_is_named_with_its_size() {
     );
     assert!(!out.exists());
 }
+
+/// "Every output gets a JSON sidecar": the depth map and its GeoTIFF too, each naming
+/// itself, the scene and the survey files with their hashes.
+#[test]
+fn depthmap_writes_a_sidecar_beside_the_map_and_the_geotiff() {
+    let dir = scratch("depthmap-sidecar");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let result = aquatint()
+        .arg("depthmap")
+        .arg(root.join("scenes/bay.toml"))
+        .arg("-o")
+        .arg(dir.join("map.png"))
+        .args(["--resolution-m", "20", "--quiet", "--raw"])
+        .arg(dir.join("depth.tif"))
+        .output()
+        .unwrap();
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "depth.tfw",
+            "depth.tif",
+            "depth.tif.json",
+            "map.png",
+            "map.png.json"
+        ]
+    );
+    let scene_bytes = std::fs::read(root.join("scenes/bay.toml")).unwrap();
+    for (output, sidecar) in [("map.png", "map.png.json"), ("depth.tif", "depth.tif.json")] {
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join(sidecar)).unwrap()).unwrap();
+        assert_eq!(json["output"], output);
+        assert_eq!(json["program"]["name"], "aquatint");
+        assert_eq!(json["scene"]["bytes"], scene_bytes.len() as u64);
+        assert_eq!(json["settings"]["cell_m"], 20.0);
+        let inputs = json["inputs"].as_array().unwrap();
+        assert!(
+            inputs.iter().any(|i| i["field"] == "bathymetry.soundings"
+                && i["sha256"].as_str().unwrap().len() == 64),
+            "{inputs:?}"
+        );
+        assert!(
+            inputs
+                .iter()
+                .all(|i| i["field"].as_str().unwrap().starts_with("bathymetry.")),
+            "{inputs:?}"
+        );
+    }
+}
+
+/// The help texts say what the commands write: render writes PNG or EXR.
+#[test]
+fn the_help_names_every_output_format() {
+    let top = aquatint().arg("--help").output().unwrap();
+    let top = String::from_utf8_lossy(&top.stdout);
+    let render_line = top
+        .lines()
+        .find(|l| l.trim_start().starts_with("render"))
+        .unwrap();
+    assert!(
+        render_line.contains("PNG") && render_line.contains("EXR"),
+        "{render_line}"
+    );
+    let render = aquatint().args(["render", "--help"]).output().unwrap();
+    assert!(render.status.success());
+    let render = String::from_utf8_lossy(&render.stdout);
+    assert!(
+        render.contains(".png") && render.contains(".exr") && render.contains("sidecar"),
+        "{render}"
+    );
+    let depthmap = aquatint().args(["depthmap", "--help"]).output().unwrap();
+    let depthmap = String::from_utf8_lossy(&depthmap.stdout);
+    assert!(depthmap.matches("sidecar").count() >= 2, "{depthmap}");
+}
+
+/// The exit codes as the README documents them: 0 ok, 1 error, 2 usage error; diff 0 pass,
+/// 1 fail, 2 error.
+#[test]
+fn exit_codes_are_as_documented() {
+    let code = |args: &[&str]| aquatint().args(args).output().unwrap().status.code();
+    assert_eq!(code(&["render", "--no-such-flag"]), Some(2));
+    assert_eq!(code(&["render"]), Some(2));
+    assert_eq!(
+        code(&[
+            "render",
+            "/nonexistent/scene.toml",
+            "-o",
+            "/nonexistent/x.png"
+        ]),
+        Some(1)
+    );
+    assert_eq!(
+        code(&["diff", "/nonexistent/a.png", "/nonexistent/b.png"]),
+        Some(2)
+    );
+}

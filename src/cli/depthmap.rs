@@ -1,15 +1,21 @@
 //! `aquatint depthmap SCENE.toml -o map.png [--resolution-m R] [--raw depth.tif]`: the plan
 //! view of the water's colour over its depth, with legend, scale bar, north arrow and
-//! optional contours, and the depth grid as a float32 GeoTIFF with its world file.
+//! optional contours, and the depth grid as a float32 GeoTIFF with its world file. Each of
+//! the map and the GeoTIFF gets a JSON sidecar beside it (`map.png.json`), as every output
+//! of `render` does: the program, the SHA-256 of the scene and the survey files, the grid
+//! and the map's settings.
 
 use aquatint::depthmap::{default_cell_m, default_contour_interval_m, plan_view};
 use aquatint::map::{DEFAULT_LAND_RGB, MapSheet, compose_map};
 use aquatint::output::geotiff::{world_file_path, write_depth_geotiff};
 use aquatint::output::png::write_png;
+use aquatint::output::sidecar::{Program, hash_file, sidecar_path, utc_timestamp};
+use aquatint::output::write_atomically;
 use aquatint::render::{frame_lighting, load_bathymetry};
-use aquatint::scene::load_scene;
+use aquatint::scene::{Scene, load_scene};
 use clap::Args;
-use std::path::PathBuf;
+use serde_json::json;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Cells along the water's longer side when --resolution-m is not given.
@@ -19,7 +25,8 @@ const DEFAULT_CELLS: usize = 1600;
 pub struct DepthmapArgs {
     /// The scene file; it needs a [bathymetry] block.
     scene: PathBuf,
-    /// The map image (.png).
+    /// The map image (.png); its JSON sidecar (OUT.json appended to the name) is written
+    /// beside it.
     #[arg(short, long)]
     output: PathBuf,
     /// Grid cell size [m] (default: a round size giving about 1600 cells along the water's
@@ -27,7 +34,7 @@ pub struct DepthmapArgs {
     #[arg(long, value_name = "R")]
     resolution_m: Option<f64>,
     /// Also write the interpolated depth grid here as a float32 GeoTIFF (metres, positive
-    /// down, NaN on land), with a world file (.tfw) beside it.
+    /// down, NaN on land), with a world file (.tfw) and a JSON sidecar beside it.
     #[arg(long, value_name = "DEPTH.tif")]
     raw: Option<PathBuf>,
     /// Depth contours every this many metres (0: none; default: a round interval giving
@@ -116,6 +123,22 @@ pub fn run(args: DepthmapArgs) -> anyhow::Result<()> {
     if let Some(raw) = &args.raw {
         write_depth_geotiff(raw, &sheet.grid)?;
     }
+    let settings = json!({
+        "cell_m": cell_m,
+        "grid_cells": [sheet.grid.width, sheet.grid.height],
+        "north_west_m": [sheet.grid.north_west_m.x, sheet.grid.north_west_m.y],
+        "map_px": [map.width, map.height],
+        "deepest_m": plan.deepest_m,
+        "contour_interval_m": contour_interval_m,
+        "exposure_ev100": exposure,
+        "tone_map": format!("{:?}", scene.output.tone_map).to_lowercase(),
+        "title": sheet.title,
+    });
+    let mut outputs = vec![&args.output];
+    outputs.extend(&args.raw);
+    for output in &outputs {
+        write_sidecar(output, &outputs, &scene, &settings)?;
+    }
     if !args.quiet {
         eprintln!(
             "wrote {}: {}×{} map of a {}×{} grid at {} m, depth 0–{:.1} m, {:.2} s",
@@ -136,5 +159,48 @@ pub fn run(args: DepthmapArgs) -> anyhow::Result<()> {
             );
         }
     }
+    Ok(())
+}
+
+/// Writes the sidecar of `output` (one of `outputs`, the files this run wrote), atomically.
+fn write_sidecar(
+    output: &Path,
+    outputs: &[&PathBuf],
+    scene: &Scene,
+    settings: &serde_json::Value,
+) -> anyhow::Result<()> {
+    // Only the survey files shape a depth map; the scene's meshes and photo do not.
+    let mut inputs = Vec::new();
+    for file in scene.input_files() {
+        if file.field.starts_with("bathymetry.") {
+            inputs.push(hash_file(&file.field, &file.path)?);
+        }
+    }
+    let name = |p: &Path| {
+        p.file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    };
+    let mut written: Vec<String> = outputs.iter().map(|p| name(p)).collect();
+    if let Some(raw) = outputs.get(1) {
+        written.push(name(&world_file_path(raw)));
+    }
+    let sidecar = json!({
+        "program": Program::this(),
+        "created_utc": utc_timestamp(std::time::SystemTime::now()),
+        "output": name(output),
+        "command": "depthmap",
+        "outputs": written,
+        "scene": hash_file("scene", &scene.source)?,
+        "inputs": inputs,
+        "settings": settings,
+    });
+    let text = serde_json::to_string_pretty(&sidecar)?;
+    write_atomically(&sidecar_path(output), |w| {
+        use std::io::Write;
+        w.write_all(text.as_bytes())
+            .and_then(|_| w.write_all(b"\n"))
+            .map_err(|e| e.to_string())
+    })?;
     Ok(())
 }

@@ -25,10 +25,12 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Render a scene file to a PNG image.
+    /// Render a scene file to an image: PNG (display, or the montage over the scene's photo)
+    /// or EXR (linear light with G-buffer channels), chosen by the output's extension, with a
+    /// JSON sidecar beside it.
     Render(render::RenderArgs),
-    /// Plan-view map of the water's colour over its depth, with legend, scale bar and north
-    /// arrow; optionally the depth grid as a GeoTIFF.
+    /// Plan-view map of the water's colour over its depth (PNG), with legend, scale bar and
+    /// north arrow; optionally the depth grid as a GeoTIFF. Each gets a JSON sidecar.
     Depthmap(Box<depthmap::DepthmapArgs>),
     /// Print the water model's radiance terms for one view, per channel.
     Radiance(Box<radiance::RadianceArgs>),
