@@ -304,3 +304,38 @@ fn bad_values_are_quoted_short() {
         .to_string();
     assert!(e.len() < 400, "{} bytes", e.len());
 }
+
+/// The survey montage over the README's own run (out/survey/) must stay the shipped
+/// montage's twin: the same scene but for where the photo and the camera come from.
+#[test]
+fn the_survey_montage_over_out_differs_only_in_its_two_paths() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/survey");
+    let body = |name: &str| -> Vec<String> {
+        std::fs::read_to_string(root.join(name))
+            .unwrap()
+            .lines()
+            .filter(|l| !l.trim_start().starts_with('#'))
+            .map(str::to_owned)
+            .collect()
+    };
+    let (shipped, out) = (body("montage.toml"), body("montage-out.toml"));
+    assert_eq!(shipped.len(), out.len());
+    let differing: Vec<(&String, &String)> = shipped
+        .iter()
+        .zip(&out)
+        .filter(|(a, b)| a != b)
+        .collect();
+    assert_eq!(
+        differing,
+        [
+            (
+                &"file = \"camera.toml\"".to_owned(),
+                &"file = \"../../out/survey/camera.toml\"".to_owned()
+            ),
+            (
+                &"path = \"photo.png\"".to_owned(),
+                &"path = \"../../out/survey/photo.png\"".to_owned()
+            ),
+        ]
+    );
+}
