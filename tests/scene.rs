@@ -320,11 +320,8 @@ fn the_survey_montage_over_out_differs_only_in_its_two_paths() {
     };
     let (shipped, out) = (body("montage.toml"), body("montage-out.toml"));
     assert_eq!(shipped.len(), out.len());
-    let differing: Vec<(&String, &String)> = shipped
-        .iter()
-        .zip(&out)
-        .filter(|(a, b)| a != b)
-        .collect();
+    let differing: Vec<(&String, &String)> =
+        shipped.iter().zip(&out).filter(|(a, b)| a != b).collect();
     assert_eq!(
         differing,
         [

@@ -70,7 +70,8 @@ pub fn parse_control_points(
     };
     let mut columns: Option<[usize; 6]> = None;
     let mut points: Vec<ControlPoint> = Vec::new();
-    let mut first_line_of: HashMap<String, usize> = HashMap::new();
+    // Names borrowed from the text, not copied: a 256 MiB file of short lines holds millions.
+    let mut first_line_of: HashMap<&str, usize> = HashMap::new();
     for (line, kind) in numbered_lines(&text) {
         let LineKind::Content(content) = kind else {
             continue;
@@ -89,9 +90,7 @@ pub fn parse_control_points(
                 ),
             ));
         }
-        let name = fields[columns[0]]
-            .trim_matches(|c| c == '"' || c == '\'')
-            .to_owned();
+        let name = fields[columns[0]].trim_matches(|c| c == '"' || c == '\'');
         if name.is_empty() {
             return Err(line_error(line, "the name is empty".to_owned()));
         }
@@ -101,7 +100,7 @@ pub fn parse_control_points(
                 format!(
                     "the name {} holds a control character; names are printed in the report \
                      and in the camera file",
-                    quote(&name)
+                    quote(name)
                 ),
             ));
         }
@@ -110,7 +109,7 @@ pub fn parse_control_points(
                 line,
                 format!(
                     "the name {} is longer than {MAX_NAME_CHARS} characters",
-                    quote(&name)
+                    quote(name)
                 ),
             ));
         }
@@ -132,15 +131,15 @@ pub fn parse_control_points(
             }
             *value = v;
         }
-        if let Some(first) = first_line_of.get(&name) {
+        if let Some(first) = first_line_of.get(name) {
             return Err(line_error(
                 line,
                 format!("the name {name} was already used on line {first}; names must be unique"),
             ));
         }
-        first_line_of.insert(name.clone(), line);
+        first_line_of.insert(name, line);
         points.push(ControlPoint {
-            name,
+            name: name.to_owned(),
             site_m: DVec3::new(values[0], values[1], values[2]),
             pixel: DVec2::new(values[3], values[4]),
         });

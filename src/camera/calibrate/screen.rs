@@ -146,19 +146,23 @@ pub fn predicted_leave_one_out_px(
             let row = |c: usize| -> Vec<f64> { (0..m).map(|a| jac[a][2 * i + c]).collect() };
             let (ju, jv) = (row(0), row(1));
             let quad = |x: &[f64], y: &[f64]| -> f64 {
-                let mut s = 0.0;
-                for a in 0..m {
-                    for b in 0..m {
-                        s += x[a] * inv.at(a, b) * y[b];
-                    }
-                }
-                s
+                x.iter()
+                    .enumerate()
+                    .map(|(a, xa)| {
+                        xa * y
+                            .iter()
+                            .enumerate()
+                            .map(|(b, yb)| inv.at(a, b) * yb)
+                            .sum::<f64>()
+                    })
+                    .sum()
             };
             let (huu, huv, hvv) = (quad(&ju, &ju), quad(&ju, &jv), quad(&jv, &jv));
             // (I − H_ii)⁻¹ r_i for the symmetric 2×2 I − H_ii.
             let (a, b, d) = (1.0 - huu, -huv, 1.0 - hvv);
             let det = a * d - b * b;
-            if !(det > 1e-12) {
+            // NaN too: a Jacobian that is not finite cannot rank the point.
+            if det.is_nan() || det <= 1e-12 {
                 return f64::INFINITY;
             }
             let (ru, rv) = (r[2 * i], r[2 * i + 1]);
