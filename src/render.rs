@@ -265,7 +265,7 @@ pub fn prepare_with_budget(
     let bathymetry = match &scene.bathymetry {
         None => None,
         Some(spec) => {
-            let tin = load_bathymetry(spec)?;
+            let tin = load_bathymetry(spec, budget)?;
             if !tin.land_triangles.is_empty() {
                 models.push(land_terrain(&tin, scene.water.level_m, spec.land_albedo));
             }
@@ -419,14 +419,12 @@ pub fn frame_lighting(scene: &Scene) -> Result<Lighting, RenderError> {
 }
 
 /// Reads the soundings and the shoreline of a `[bathymetry]` block and triangulates them.
-pub fn load_bathymetry(spec: &BathymetrySpec) -> Result<Tin, RenderError> {
-    // Until the run's budget is plumbed in from `--memory-limit`.
-    let budget = crate::budget::MemoryBudget::for_machine();
-    let soundings = load_soundings(&spec.soundings, &budget)?;
+pub fn load_bathymetry(spec: &BathymetrySpec, budget: &MemoryBudget) -> Result<Tin, RenderError> {
+    let soundings = load_soundings(&spec.soundings, budget)?;
     let shoreline = spec
         .shoreline
         .as_deref()
-        .map(|path| load_shoreline(path, &budget))
+        .map(|path| load_shoreline(path, budget))
         .transpose()?;
     Ok(build_tin(
         &soundings,
@@ -436,7 +434,7 @@ pub fn load_bathymetry(spec: &BathymetrySpec) -> Result<Tin, RenderError> {
             datum_offset_m: spec.datum_offset_m,
             merge_tolerance_m: spec.merge_tolerance_m,
         },
-        &budget,
+        budget,
     )?)
 }
 

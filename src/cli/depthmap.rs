@@ -12,7 +12,7 @@ use aquatint::output::png::write_png;
 use aquatint::output::sidecar::{Program, hash_file, sidecar_path, utc_timestamp};
 use aquatint::output::write_atomically;
 use aquatint::render::{frame_lighting, load_bathymetry};
-use aquatint::scene::{Scene, load_scene};
+use aquatint::scene::{Scene, load_scene_with_budget};
 use clap::Args;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -51,6 +51,9 @@ pub struct DepthmapArgs {
     /// No summary on stderr.
     #[arg(long)]
     quiet: bool,
+    /// Memory the run may use (e.g. 4GiB; default half of the machine's memory).
+    #[arg(long, value_name = "SIZE")]
+    memory_limit: Option<String>,
 }
 
 pub fn run(args: DepthmapArgs) -> anyhow::Result<()> {
@@ -76,14 +79,15 @@ pub fn run(args: DepthmapArgs) -> anyhow::Result<()> {
             raw.display()
         );
     }
-    let scene = load_scene(&args.scene)?;
+    let budget = crate::cli::memory_budget(args.memory_limit.as_deref())?;
+    let scene = load_scene_with_budget(&args.scene, &budget)?;
     let Some(spec) = &scene.bathymetry else {
         anyhow::bail!(
             "{}: depthmap needs measured depth: add a [bathymetry] block (docs/scene-format.md)",
             scene.source.display()
         );
     };
-    let tin = load_bathymetry(spec)?;
+    let tin = load_bathymetry(spec, &budget)?;
     if !args.quiet {
         eprintln!("bathymetry: {}", tin.report);
     }

@@ -7,7 +7,7 @@ use aquatint::montage::without_proposed;
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
 use aquatint::render::{PreparedScene, RenderSettings, prepare_with_budget, water_census};
-use aquatint::scene::{WaterMode, load_scene};
+use aquatint::scene::{WaterMode, load_scene_with_budget};
 use aquatint::waves::near_field::{COST_MODEL, NearFieldPlan};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -121,7 +121,8 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             args.output.display()
         );
     }
-    let mut scene = load_scene(&args.scene)?;
+    let budget = crate::cli::memory_budget(args.memory_limit.as_deref())?;
+    let mut scene = load_scene_with_budget(&args.scene, &budget)?;
     if let Some(model) = args.water_model {
         scene.water.model = model;
     }
@@ -139,7 +140,6 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         settings.height = check_side("--height", h)?;
     }
     // A montage is rendered at the photo's size.
-    let budget = crate::cli::memory_budget(args.memory_limit.as_deref())?;
     let photo = read_scene_photo(&scene, args.width, args.height, &budget)?;
     if let Some(p) = &photo {
         (settings.width, settings.height) = (p.photo.width, p.photo.height);
