@@ -150,7 +150,7 @@ def run(name, cmd, out, dir):
 
 
 def corpus_cases():
-    for target_dir in sorted((ROOT / "fuzz/corpus").iterdir()):
+    for target_dir in sorted(pathlib.Path(ARGS.corpus).iterdir()):
         for file in sorted(target_dir.glob("repro-*")):
             yield target_dir.name, file
 
@@ -234,5 +234,6 @@ if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--binary", default=str(ROOT / "target/release/aquatint"))
     parser.add_argument("--markdown", action="store_true")
+    parser.add_argument("--corpus", default=str(ROOT / "fuzz/corpus"))
     ARGS = parser.parse_args()
     sys.exit(main())

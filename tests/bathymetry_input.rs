@@ -1243,6 +1243,21 @@ fn reproducer_11_messages_name_the_right_file_in_words_and_short() {
         "{text}"
     );
 
+    // A triangle with a 1e308 vertex is out of range, not "flat": its span cannot be squared.
+    let triangle = write(&dir.0, "tri.csv", "x,y\n0,0\n1e308,0\n0,100\n");
+    let shoreline = load_shoreline(&triangle, &budget).unwrap();
+    let e = build_tin(
+        &set,
+        Some(&shoreline),
+        &BathymetryOptions::default(),
+        &budget,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, BathymetryError::CoordinateOutOfRange { .. }),
+        "{e}"
+    );
+
     // A 10 MB bad value is not echoed whole.
     let long = "x".repeat(10 << 20);
     let path = write(&dir.0, "long.xyz", format!("0 0 1\n1 {long} 2\n"));

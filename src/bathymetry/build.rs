@@ -406,6 +406,11 @@ fn encloses_no_area(ring: &[DVec2]) -> bool {
         .max_by(|a, b| a.length_squared().total_cmp(&b.length_squared()))
         .unwrap_or(DVec2::ZERO);
     let scale = far.length_squared();
+    // A span too large to square (1e308) is out of range, not flat: the coordinate check
+    // after the merge names it.
+    if !scale.is_finite() {
+        return false;
+    }
     ring.iter()
         .all(|&p| far.perp_dot(p - origin).abs() <= 1e-12 * scale)
 }
