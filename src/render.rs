@@ -27,6 +27,7 @@ use glam::{DVec3, Vec2, Vec3};
 use std::time::{Duration, Instant};
 
 pub mod lens_warp;
+pub mod view_check;
 
 /// Image size, sampling and time for one render (the scene's `[output]`, possibly
 /// overridden).

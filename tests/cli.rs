@@ -293,3 +293,44 @@ fn exit_codes_are_as_documented() {
         Some(2)
     );
 }
+
+/// Issue #15: a camera inside a mesh rendered a meaningless image with exit 0 and no word.
+#[test]
+fn a_camera_inside_a_mesh_is_warned_about() {
+    let dir = scratch("inside-mesh");
+    // A closed cube of 10 m around the camera, faces wound counter-clockwise seen from outside.
+    let cube = "v -5 -5 -5\nv 5 -5 -5\nv 5 5 -5\nv -5 5 -5\nv -5 -5 5\nv 5 -5 5\nv 5 5 5\nv -5 5 5\n\
+                f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\n\
+                f 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+    std::fs::write(dir.join("cube.obj"), cube).unwrap();
+    let scene = |position: &str| {
+        format!(
+            "[output]\nwidth = 64\nheight = 36\nsamples_per_pixel = 1\n\
+             [camera]\nposition_m = {position}\nlook_at_m = [30.0, 0.0, 1.0]\nfov_y_deg = 50.0\n\
+             [sun]\nzenith_deg = 40.0\nazimuth_deg = 180.0\n\
+             [water]\npreset = \"kaneda-fine-day\"\nlevel_m = -20.0\n\
+             [bottom]\ndepth_m = 5.0\n\
+             [[mesh]]\npath = \"cube.obj\"\n"
+        )
+    };
+    let run = |position: &str| {
+        let path = dir.join("scene.toml");
+        std::fs::write(&path, scene(position)).unwrap();
+        aquatint()
+            .arg("render")
+            .arg(&path)
+            .arg("-o")
+            .arg(dir.join("out.png"))
+            .output()
+            .unwrap()
+    };
+    let inside = run("[0.0, 0.0, 1.0]");
+    let stderr = String::from_utf8_lossy(&inside.stderr);
+    assert!(inside.status.success(), "{stderr}");
+    assert!(stderr.contains("inside a mesh"), "{stderr}");
+    // The same cube seen from outside, 40 m away: no warning.
+    let outside = run("[-40.0, 0.0, 1.0]");
+    let stderr = String::from_utf8_lossy(&outside.stderr);
+    assert!(outside.status.success(), "{stderr}");
+    assert!(!stderr.contains("inside a mesh") && !stderr.contains("one surface"), "{stderr}");
+}

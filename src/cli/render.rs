@@ -218,6 +218,11 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         for warning in &prepared.warnings {
             eprintln!("warning: {warning}");
         }
+        if let Some(warning) =
+            pool.install(|| aquatint::render::view_check::view_warning(&prepared))
+        {
+            eprintln!("warning: {}: {warning}", scene.source.display());
+        }
         if let Some(b) = &prepared.bathymetry {
             eprintln!("bathymetry: {}", b.tin.report);
         }
