@@ -1,0 +1,6 @@
+//! Fuzz target `obj`: see `fuzz/src/entry.rs` (`Target::Obj`) and docs/fuzzing.md.
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    aquatint_fuzz::fuzz(aquatint_fuzz::entry::Target::Obj, data);
+});
