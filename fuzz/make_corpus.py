@@ -402,8 +402,8 @@ def objs():
     write("obj", "repro-08-mtllib-absolute.obj", CUBE_OBJ.replace("mtllib a.mtl", "mtllib /etc/passwd"))
     write("obj", "repro-08-map-kd-dev-zero.obj", parts(CUBE_OBJ, CUBE_MTL.replace("map_Kd a.png", "map_Kd /dev/zero")))
     # Reproducer 7: texture limits per image, not in total: three materials each decoding
-    # one 8192² texture (within the per-image limit), 768 MiB each as linear f32.
-    big = png(8192, 8192, 2, 8)
+    # one 8192² RGBA16 texture (within the per-image limit; 3.2 GB in all in the issue).
+    big = png(8192, 8192, 6, 16)
     three = "".join(f"newmtl t{i}\nKd 1 1 1\nmap_Kd a.png\n\n" for i in range(3))
     faces = "".join(f"usemtl t{i}\nf 1/1 2/2 3/3\n" for i in range(3))
     write("obj", "repro-07-three-8192-textures.obj", parts("mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n" + faces, three, big))

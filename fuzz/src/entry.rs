@@ -103,8 +103,9 @@ impl Target {
 
 /// Files a scene may name that the scene loader only checks for existence: written empty
 /// beside every scene input, so a seed gets past them to the fields after.
-pub const SCENE_PLACEHOLDERS: [&str; 6] = [
+pub const SCENE_PLACEHOLDERS: [&str; 7] = [
     "mesh.obj",
+    "mesh.gltf",
     "photo.png",
     "mask.png",
     "soundings.xyz",
