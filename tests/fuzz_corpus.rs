@@ -20,14 +20,19 @@ use entry::Target;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
-fn corpus_root() -> PathBuf {
-    std::env::var_os("AQUATINT_FUZZ_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/fuzz/corpus")))
+const COMMITTED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/fuzz/corpus");
+
+/// The corpus to replay, and whether it is the committed one (whose file names say which
+/// inputs are valid seeds; a fuzzer's files are named by their hash).
+fn corpus_root() -> (PathBuf, bool) {
+    match std::env::var_os("AQUATINT_FUZZ_CORPUS") {
+        Some(folder) => (PathBuf::from(folder), false),
+        None => (PathBuf::from(COMMITTED), true),
+    }
 }
 
 /// What is wrong with one corpus file's run, if anything.
-fn check(target: Target, name: &str, data: &[u8]) -> Option<String> {
+fn check(target: Target, name: Option<&str>, data: &[u8]) -> Option<String> {
     let outcome = match catch_unwind(AssertUnwindSafe(|| {
         entry::run(target, data, &MemoryBudget::new(GIB))
     })) {
@@ -45,7 +50,7 @@ fn check(target: Target, name: &str, data: &[u8]) -> Option<String> {
             "errors naming none of the input files {files:?}: {unnamed:?}"
         ));
     }
-    let seed = !(name.starts_with("bad-") || name.starts_with("repro-"));
+    let seed = name.is_some_and(|n| !(n.starts_with("bad-") || n.starts_with("repro-")));
     if seed && outcome.results.iter().all(|(_, r)| r.is_err()) {
         return Some(format!("a valid seed is refused: {:?}", outcome.results));
     }
@@ -53,7 +58,8 @@ fn check(target: Target, name: &str, data: &[u8]) -> Option<String> {
 }
 
 fn replay(target: Target) {
-    let folder = corpus_root().join(target.name());
+    let (root, committed) = corpus_root();
+    let folder = root.join(target.name());
     let mut files: Vec<PathBuf> = std::fs::read_dir(&folder)
         .unwrap_or_else(|e| panic!("cannot list {}: {e}", folder.display()))
         .map(|entry| entry.expect("corpus folder entry").path())
@@ -68,7 +74,8 @@ fn replay(target: Target) {
             let data = std::fs::read(path)
                 .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
             let name = path.file_name()?.to_string_lossy().into_owned();
-            check(target, &name, &data).map(|problem| format!("{name}: {problem}"))
+            let seed_name = committed.then_some(name.as_str());
+            check(target, seed_name, &data).map(|problem| format!("{name}: {problem}"))
         })
         .collect();
     assert!(
@@ -119,7 +126,7 @@ fn image_header() {
 /// Every folder of the corpus is a target's, so no seed sits where nothing replays it.
 #[test]
 fn every_corpus_folder_is_a_target() {
-    let root = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/fuzz/corpus"));
+    let root = PathBuf::from(COMMITTED);
     let mut folders: Vec<String> = std::fs::read_dir(&root)
         .unwrap_or_else(|e| panic!("cannot list {}: {e}", root.display()))
         .map(|entry| entry.expect("corpus entry").file_name().to_string_lossy().into_owned())
