@@ -129,7 +129,13 @@ fn every_corpus_folder_is_a_target() {
     let root = PathBuf::from(COMMITTED);
     let mut folders: Vec<String> = std::fs::read_dir(&root)
         .unwrap_or_else(|e| panic!("cannot list {}: {e}", root.display()))
-        .map(|entry| entry.expect("corpus entry").file_name().to_string_lossy().into_owned())
+        .map(|entry| {
+            entry
+                .expect("corpus entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
         .collect();
     folders.sort();
     let mut targets: Vec<String> = Target::ALL.iter().map(|t| t.name().to_owned()).collect();

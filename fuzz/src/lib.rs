@@ -32,7 +32,10 @@ pub fn fuzz(target: entry::Target, data: &[u8]) {
             "errors not naming the input: {unnamed:?}"
         );
         let caught = outcome.caught_panics();
-        assert!(caught.is_empty(), "a loader's panic guard fired: {caught:?}");
+        assert!(
+            caught.is_empty(),
+            "a loader's panic guard fired: {caught:?}"
+        );
     }
 }
 
