@@ -25,8 +25,6 @@ from pathlib import Path
 FUZZ = Path(__file__).resolve().parent
 ROOT = FUZZ.parent
 CORPUS = FUZZ / "corpus"
-# Known reproducers kept out of the corpus (fuzz/findings/README.md says why).
-FINDINGS = FUZZ / "findings"
 KHRONOS = ROOT / "tests" / "fixtures" / "gltf-khronos"
 MARKER = b"\n--8<--\n"
 
@@ -512,15 +510,15 @@ def control_points():
     first = data_rows[0].split(",", 1)
     write("control_points", "repro-01-name-65536-bytes.csv", "\n".join([header, long_name + "," + first[1]] + data_rows[1:]) + "\n")
     # Reproducer 9: calibration is quadratic (4 000 points over 20 s): points on a grid of
-    # site positions, clicked where a fixed camera would see them. Kept in findings/: it
-    # takes 78 s in the debug replay, beyond the replay's time budget, until it is fixed.
+    # site positions, clicked where a fixed camera would see them. (It took 78 s in the debug
+    # replay before the screening was made near-linear; well under a second now.)
     many = [header]
     for i in range(4000):
         x, y, z = (i % 20) * 2.0, 50.0 + (i // 20 % 20) * 2.0, (i // 400) * 0.5
         # A pinhole at the origin looking north (+y), focal 1000 px, centre (640, 360).
         u, v = 640 + 1000 * x / y, 360 - 1000 * z / y
         many.append(f"p{i},{x},{y},{z},{u:.4f},{v:.4f}")
-    write("control_points", "repro-09-4000-points.csv", "\n".join(many) + "\n", FINDINGS)
+    write("control_points", "repro-09-4000-points.csv", "\n".join(many) + "\n")
     write("control_points", "bad-nan.csv", header + "\n" + data_rows[0].rsplit(",", 1)[0] + ",nan\n")
     write("control_points", "bad-duplicate-name.csv", "\n".join([header, data_rows[0], data_rows[0]]) + "\n")
     write("control_points", "bad-missing-column.csv", "name,x,y,z,u\na,1,2,3,4\n")

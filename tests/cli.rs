@@ -332,5 +332,8 @@ fn a_camera_inside_a_mesh_is_warned_about() {
     let outside = run("[-40.0, 0.0, 1.0]");
     let stderr = String::from_utf8_lossy(&outside.stderr);
     assert!(outside.status.success(), "{stderr}");
-    assert!(!stderr.contains("inside a mesh") && !stderr.contains("one surface"), "{stderr}");
+    assert!(
+        !stderr.contains("inside a mesh") && !stderr.contains("one surface"),
+        "{stderr}"
+    );
 }

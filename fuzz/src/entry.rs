@@ -182,15 +182,22 @@ fn load(
         r.map(drop).map_err(|e| e.to_string())
     }
     match target {
-        Target::Scene => vec![("load_scene", done(aquatint::scene::load_scene(path)))],
+        Target::Scene => vec![(
+            "load_scene",
+            done(aquatint::scene::load_scene_with_budget(path, budget)),
+        )],
         Target::Obj | Target::Gltf => vec![(
             "load_model",
-            done(load::load_model(path, &load::LoadOptions::default())),
+            done(load::load_model(
+                path,
+                &load::LoadOptions::default(),
+                budget,
+            )),
         )],
-        Target::Soundings => vec![("load_soundings", done(load::load_soundings(path)))],
-        Target::Shoreline => vec![("load_shoreline", done(load::load_shoreline(path)))],
+        Target::Soundings => vec![("load_soundings", done(load::load_soundings(path, budget)))],
+        Target::Shoreline => vec![("load_shoreline", done(load::load_shoreline(path, budget)))],
         Target::ControlPoints => {
-            let points = load::load_control_points(path);
+            let points = load::load_control_points(path, budget);
             let mut results = vec![("load_control_points", done(points.as_ref()))];
             if let Ok(points) = points {
                 use aquatint::camera::calibrate::{CalibrationOptions, calibrate};
@@ -211,9 +218,12 @@ fn load(
             vec![
                 (
                     "read_photo",
-                    done(load::photo::read_photo_with_limits(path, &limits)),
+                    done(load::photo::read_photo_with_limits(path, &limits, budget)),
                 ),
-                ("read_picture", done(load::picture::read_picture(path))),
+                (
+                    "read_picture",
+                    done(load::picture::read_picture_within(path, budget)),
+                ),
             ]
         }
     }
