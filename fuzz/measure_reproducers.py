@@ -17,6 +17,7 @@ Standard library only. Exits 1 when any reproducer breaks a rule.
 import argparse
 import os
 import pathlib
+import re
 import subprocess
 import sys
 import tempfile
@@ -114,9 +115,17 @@ def command_for(target, main, dir):
         out = dir / "camera.toml"
         return [binary, "calibrate", "--photo", str(ROOT / "scenes/survey/photo.png"),
                 "--points", str(main), "-o", str(out)], out
-    # image_header: compared with itself by diff (its reader for PNG and EXR), and as a
-    # calibration photo (its reader for JPEG, PNG and TIFF: the header).
-    return [binary, "diff", str(main), str(main), "--metric", "rmse"], dir / "none"
+    # image_header: PNG and EXR are compared with themselves by diff (the picture reader);
+    # JPEG and TIFF are a montage's photo (the photo reader: header, then pixels).
+    if main.suffix in (".png", ".exr"):
+        return [binary, "diff", str(main), str(main), "--metric", "rmse"], dir / "none"
+    text = (ROOT / "scenes/lake.toml").read_text().split("[[mesh]]")[0]
+    # A montage takes the photo's size: the scene's own size would conflict with it.
+    text = "\n".join(l for l in text.splitlines()
+                     if not l.startswith(("width", "height")))
+    scene = dir / "wrapper.toml"
+    scene.write_text(text + f'\n[photo]\npath = "{main.name}"\n')
+    return [binary, "render", str(scene), "-o", str(out), "--samples", "1"], out
 
 
 def run(name, cmd, out, dir):
@@ -127,6 +136,8 @@ def run(name, cmd, out, dir):
     err_lines = proc.stderr.decode(errors="replace").strip().splitlines()
     peak_kib = int(err_lines[-1]) if err_lines and err_lines[-1].isdigit() else -1
     message = next((l for l in err_lines if l.startswith("error:")), "")
+    if not message:
+        message = next((l for l in err_lines if l.startswith("warning:")), "")
     left = out.exists() and proc.returncode != 0
     temp_left = [p.name for p in dir.iterdir() if ".tmp" in p.name or p.name.startswith(".")]
     status = proc.returncode
@@ -141,11 +152,11 @@ def run(name, cmd, out, dir):
         problems.append(f"peak {peak_kib / 1024:.0f} MiB")
     if left or temp_left:
         problems.append(f"left output behind: {temp_left or out.name}")
-    if status != 0 and not message and cmd[1] != "diff":
+    if status != 0 and not message.startswith("error:") and cmd[1] != "diff":
         problems.append("failed without an error message")
     return {
         "name": name, "status": status, "seconds": seconds, "peak_mib": peak_kib / 1024,
-        "message": message[:160], "problems": problems,
+        "message": message[:200], "problems": problems,
     }
 
 
@@ -217,6 +228,8 @@ def main():
         print("|---|---|---|---|---|")
         for r in results:
             msg = r["message"].replace("|", "\\|")
+            msg = re.sub(r"/tmp/aquatint-repro-[^/]*/[^/ ]*/", "", msg)
+            msg = msg.replace(str(ROOT) + "/", "")
             print(f"| {r['name']} | {r['status']} | {r['seconds']:.2f} | {r['peak_mib']:.0f} "
                   f"| {msg} |")
     else:
