@@ -21,6 +21,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -129,12 +130,23 @@ def command_for(target, main, dir):
 
 
 def run(name, cmd, out, dir):
+    """Runs `cmd` in `dir`; peak memory from the child's own rusage (`os.wait4`), so no
+    `/usr/bin/time` is needed."""
     t0 = time.monotonic()
-    proc = subprocess.run(["/usr/bin/time", "-f", "%M"] + cmd, capture_output=True,
-                          cwd=dir, timeout=120)
-    seconds = time.monotonic() - t0
-    err_lines = proc.stderr.decode(errors="replace").strip().splitlines()
-    peak_kib = int(err_lines[-1]) if err_lines and err_lines[-1].isdigit() else -1
+    with tempfile.TemporaryFile() as stdout, tempfile.TemporaryFile() as stderr:
+        proc = subprocess.Popen(cmd, stdout=stdout, stderr=stderr, cwd=dir)
+        # A hang must not hang the check: killed after 6 × the time limit (then reported).
+        watchdog = threading.Timer(6 * LIMIT_S, proc.kill)
+        watchdog.start()
+        try:
+            _, wait_status, usage = os.wait4(proc.pid, 0)
+        finally:
+            watchdog.cancel()
+        proc.returncode = os.waitstatus_to_exitcode(wait_status)
+        seconds = time.monotonic() - t0
+        stderr.seek(0)
+        err_lines = stderr.read().decode(errors="replace").strip().splitlines()
+    peak_kib = usage.ru_maxrss  # KiB on Linux
     message = next((l for l in err_lines if l.startswith("error:")), "")
     if not message:
         message = next((l for l in err_lines if l.startswith("warning:")), "")
