@@ -251,7 +251,7 @@ def main():
                   f"{r['peak_mib']:.0f} MiB {'; '.join(r['problems'])}")
             if r["message"]:
                 print(f"      {r['message']}")
-    print(f"{len(results) - len(bad)} passed, {len(bad)} failed")
+    print(f"reproducers: {len(results) - len(bad)} within the rules, {len(bad)} not")
     return 1 if bad else 0
 
 
