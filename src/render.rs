@@ -184,6 +184,12 @@ impl PreparedScene {
 /// 2880×1620, `/usr/bin/time -f %M`), rounded up for scenes with more layers.
 pub const FRAME_BYTES_PER_PIXEL: u64 = 256;
 
+/// The bytes [`prepare_with_budget`] charges for the frame drawn through `camera` (the
+/// undistorted cover for a lens with distortion).
+pub fn frame_bytes(camera: &crate::camera::PinholeCamera) -> u64 {
+    u64::from(camera.width()) * u64::from(camera.height()) * FRAME_BYTES_PER_PIXEL
+}
+
 /// Loads and places every mesh, builds the bathymetry and the waves, and sets up camera and
 /// lighting, under the machine's default memory budget.
 pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene, RenderError> {
@@ -211,7 +217,6 @@ pub fn prepare_with_budget(
     let camera = photo_camera
         .undistorted_cover(lens_warp::MARGIN_PX)
         .map_err(camera_error)?;
-    let (cover_width, cover_height) = (camera.width(), camera.height());
     budget
         .charge(
             || {
@@ -222,7 +227,7 @@ pub fn prepare_with_budget(
                     settings.height
                 )
             },
-            u64::from(cover_width) * u64::from(cover_height) * FRAME_BYTES_PER_PIXEL,
+            frame_bytes(&camera),
         )
         .map_err(RenderError::Budget)?;
     let mut models: Vec<Model> = Vec::with_capacity(scene.meshes.len());

@@ -1103,8 +1103,9 @@ fn reproducer_6_a_grid_too_large_to_triangulate_is_refused_before_decoding() {
         text.contains("67 108 864 cells") && text.contains("--memory-limit"),
         "{text}"
     );
-    // Nothing but the file's bytes was charged.
-    assert_eq!(budget.used(), bytes.len() as u64);
+    // Nothing was charged: the grid was refused from its header (the file's bytes are
+    // checked against the budget, not kept).
+    assert_eq!(budget.used(), 0);
 
     // A small grid is charged its cells (8 bytes each as f64) and loads.
     let small = dir.0.join("small.tif");
@@ -1117,7 +1118,7 @@ fn reproducer_6_a_grid_too_large_to_triangulate_is_refused_before_decoding() {
     );
     let budget = MemoryBudget::new(1 << 20);
     load_geotiff_grid(&small, &budget).expect("loads");
-    assert!(budget.used() >= fs::metadata(&small).unwrap().len() + 6 * 8);
+    assert!(budget.used() >= 6 * 8);
 }
 
 /// The triangulation is charged per point by `build_tin`, naming the soundings file.

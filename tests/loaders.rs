@@ -1117,8 +1117,9 @@ fn reproducer_2_giant_declared_geometry_is_refused_before_decoding() {
             && text.contains("--memory-limit"),
         "{text}"
     );
-    // Only the file's bytes were charged: nothing of the geometry was allocated.
-    assert_eq!(budget.used(), fs::metadata(&path).unwrap().len());
+    // Nothing stays charged: the geometry was refused before it was allocated, and the
+    // file's bytes and the parsed document are not kept.
+    assert_eq!(budget.used(), 0);
 
     // 1 000 nodes instancing it: over the fixed total, whatever the budget.
     let path = write(&dir.0, "instanced.gltf", sparse_giant(1, 1000));
@@ -1146,8 +1147,9 @@ fn instances_are_charged_to_the_budget() {
         ),
     );
     let path = write(&dir.0, "thousand.gltf", json);
-    // 1 000 instances of 3 vertices and 1 triangle: far more than 100 KiB in the renderer.
-    let err = load_with(&path, &MemoryBudget::new(100 << 10)).unwrap_err();
+    // 1 000 instances of 3 vertices and 1 triangle: about 670 KB in the renderer, beside the
+    // parsed document's estimate (about 0.5 MB while loading): more than 1 MiB in all.
+    let err = load_with(&path, &MemoryBudget::new(1 << 20)).unwrap_err();
     assert!(matches!(err, LoadError::Budget { .. }), "{err}");
     assert!(err.to_string().contains("1 000 triangles"), "{err}");
     let model = load_with(&path, &MemoryBudget::new(100 << 20)).expect("fits 100 MiB");
@@ -1162,8 +1164,8 @@ fn obj_geometry_is_charged_too() {
     let budget = MemoryBudget::new(1 << 20);
     load_with(&path, &budget).expect("loads");
     let file = fs::metadata(&path).unwrap().len();
-    // The file, plus at least the placed triangle's estimate.
-    assert!(budget.used() >= file + 3 * 104 + 360, "{}", budget.used());
+    // At least the placed triangle's estimate stays charged.
+    assert!(budget.used() >= 3 * 104 + 360, "{}", budget.used());
     let err = load_with(&path, &MemoryBudget::new(file + 100)).unwrap_err();
     assert!(matches!(err, LoadError::Budget { .. }), "{err}");
 }
@@ -1439,4 +1441,55 @@ fn reproducer_10_invalid_inputs_are_refused_and_valid_extras_accepted() {
         );
         load_ok(&write(&dir.0, "extras.gltf", json));
     }
+}
+
+/// Review of issue #15: an OBJ's triangles were charged only after tobj had parsed them,
+/// and tobj keeps several times the text's size while it parses. The text's counts are now
+/// charged before tobj runs.
+#[test]
+fn an_obj_is_charged_for_its_parse_before_tobj_runs() {
+    let dir = scratch_dir("obj-parse-charge");
+    let mut text = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    for _ in 0..100_000 {
+        text += "f 1 2 3\n";
+    }
+    let path = write(&dir, "faces.obj", &text);
+    let budget = MemoryBudget::new(16 << 20);
+    let err = load_model(&path, &LoadOptions::default(), &budget).unwrap_err();
+    let message = err.to_string();
+    assert!(
+        message.contains("parsing the OBJ") && message.contains("100 000 triangles"),
+        "{message}"
+    );
+    // Nothing stays charged after the refusal, and with room the same file loads.
+    assert_eq!(budget.used(), 0);
+    let model = load_model(&path, &LoadOptions::default(), &MemoryBudget::new(1 << 30)).unwrap();
+    assert_eq!(
+        model
+            .meshes
+            .iter()
+            .map(|m| m.triangles.len())
+            .sum::<usize>(),
+        100_000
+    );
+    let _ = fs::remove_dir_all(&dir);
+}
+
+/// Review of issue #15: a glTF of a million empty nodes (3 MB of `{},`) parses into structs
+/// of hundreds of bytes each; the document's cost is charged from its text before the parse.
+#[test]
+fn a_gltf_of_empty_nodes_is_charged_before_it_is_parsed() {
+    let dir = scratch_dir("gltf-empty-nodes");
+    let nodes = vec!["{}"; 1_000_000].join(",");
+    let json = format!("{{\"asset\":{{\"version\":\"2.0\"}},\"nodes\":[{nodes}]}}");
+    let path = write(&dir, "nodes.gltf", &json);
+    let budget = MemoryBudget::new(256 << 20);
+    let err = load_model(&path, &LoadOptions::default(), &budget).unwrap_err();
+    let message = err.to_string();
+    assert!(
+        message.contains("parsing the glTF JSON document"),
+        "{message}"
+    );
+    assert!(message.contains("--memory-limit"), "{message}");
+    let _ = fs::remove_dir_all(&dir);
 }

@@ -196,9 +196,14 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     prepared.sky_through_lobe = args.sky_reflection == SkyReflection::Lobe;
     // Differential water needs the site as it is: the same scene without the proposed meshes.
     let mut baseline = match scene.photo.as_ref().map(|p| p.water_mode) {
-        Some(WaterMode::Differential) => Some(
-            pool.install(|| prepare_with_budget(&without_proposed(&scene), &settings, &budget))?,
-        ),
+        Some(WaterMode::Differential) => {
+            let site = pool
+                .install(|| prepare_with_budget(&without_proposed(&scene), &settings, &budget))?;
+            // The two renders run one after the other and share one set of frame buffers'
+            // worth of memory: the site's frame is not charged twice.
+            budget.release_charge(aquatint::render::frame_bytes(&site.camera));
+            Some(site)
+        }
         _ => None,
     };
     // Both renders of differential water bake the same near-field grid: the site's.

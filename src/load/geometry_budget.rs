@@ -91,20 +91,7 @@ impl GeometryTotal {
     /// Refuses geometry over the fixed totals, then charges its bytes to `budget` for the
     /// run.
     pub fn charge(&self, path: &Path, budget: &MemoryBudget) -> Result<(), LoadError> {
-        for (what, count, limit) in [
-            ("triangles", self.placed_triangles, MAX_PLACED_TRIANGLES),
-            ("vertices", self.placed_vertices, MAX_PLACED_VERTICES),
-        ] {
-            if count > limit {
-                return Err(LoadError::TooMuchGeometry {
-                    path: path.to_path_buf(),
-                    what,
-                    count,
-                    limit,
-                    detail: self.detail(),
-                });
-            }
-        }
+        self.check_totals(path)?;
         budget
             .charge(
                 || {
@@ -120,6 +107,25 @@ impl GeometryTotal {
                 path: path.to_path_buf(),
                 error: source,
             })
+    }
+
+    /// Refuses geometry over the fixed totals, which no budget raises.
+    pub fn check_totals(&self, path: &Path) -> Result<(), LoadError> {
+        for (what, count, limit) in [
+            ("triangles", self.placed_triangles, MAX_PLACED_TRIANGLES),
+            ("vertices", self.placed_vertices, MAX_PLACED_VERTICES),
+        ] {
+            if count > limit {
+                return Err(LoadError::TooMuchGeometry {
+                    path: path.to_path_buf(),
+                    what,
+                    count,
+                    limit,
+                    detail: self.detail(),
+                });
+            }
+        }
+        Ok(())
     }
 }
 

@@ -14,6 +14,7 @@
 //! translations, where f32 arithmetic would lose decimetres.
 
 use super::geometry_budget::GeometryTotal;
+use super::json_cost;
 use super::paths::{self, Input, InputError, limits};
 use super::texture::TextureDecoder;
 use super::{LoadError, LoadOptions};
@@ -60,6 +61,24 @@ fn load_gltf_bytes(
     options: &LoadOptions,
     budget: &MemoryBudget,
 ) -> Result<Model, LoadError> {
+    // The JSON document in memory: serde's structs for every node, mesh and accessor are many
+    // times their text (`"nodes":[{},{},…]` is 3 bytes a node). Held while the model loads.
+    let json = if bytes.starts_with(b"glTF") && bytes.len() >= 20 {
+        // GLB: the JSON chunk follows the 12-byte header and its own 8-byte chunk header.
+        let length = u32::from_le_bytes([bytes[12], bytes[13], bytes[14], bytes[15]]) as usize;
+        &bytes[20..20usize.saturating_add(length).min(bytes.len())]
+    } else {
+        bytes
+    };
+    let _document = budget
+        .reserve(
+            || "parsing the glTF JSON document".to_owned(),
+            json_cost::parsed_bytes(json, json_cost::GLTF),
+        )
+        .map_err(|error| LoadError::Budget {
+            path: path.to_path_buf(),
+            error,
+        })?;
     let gltf = parse(path, bytes)?;
     // Before a buffer is read or a vertex decoded: what the accessors declare, times the
     // nodes that draw them, must fit (reproducer 2 of issue #15: 610 bytes declaring 67

@@ -187,7 +187,17 @@ fn probe_format(bytes: &[u8], format: ImageFormat) -> Result<Probe, String> {
     if format == ImageFormat::OpenExr {
         let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(bytes), false)
             .map_err(|e| e.to_string())?;
-        let header = meta.headers.first().ok_or("the file has no layer")?;
+        // The layer the decoder reads (`first_valid_layer`: the first flat one with R, G and
+        // B), so the size checked is the size allocated; a multi-part file cannot pass a small
+        // first part and have a huge second one decoded.
+        let has = |h: &exr::meta::header::Header, name: &str| {
+            h.channels.list.iter().any(|c| c.name.eq(name))
+        };
+        let header = meta
+            .headers
+            .iter()
+            .find(|h| !h.deep && has(h, "R") && has(h, "G") && has(h, "B"))
+            .ok_or("the file has no layer with R, G and B channels")?;
         let size = header.layer_size;
         let width = u32::try_from(size.width()).map_err(|_| "the data window is too wide")?;
         let height = u32::try_from(size.height()).map_err(|_| "the data window is too tall")?;
@@ -199,8 +209,9 @@ fn probe_format(bytes: &[u8], format: ImageFormat) -> Result<Probe, String> {
             decoded_bytes: u64::from(width) * u64::from(height) * 16,
         });
     }
-    let mut reader = ImageReader::with_format(Cursor::new(bytes), format);
-    reader.limits(Limits::no_limits());
+    // `image`'s default limits (512 MiB) for what the header itself holds (ICC profiles,
+    // text chunks); the pixels are not decoded here.
+    let reader = ImageReader::with_format(Cursor::new(bytes), format);
     let decoder = reader.into_decoder().map_err(|e| e.to_string())?;
     let (width, height) = decoder.dimensions();
     Ok(Probe {
@@ -302,15 +313,19 @@ fn decode_exr(bytes: &[u8], probe: &Probe) -> Result<DynamicImage, String> {
         .largest_resolution_level()
         .rgba_channels(
             |size, _channels| {
-                let (w, h) = (size.width(), size.height());
-                image::Rgba32FImage::new(w as u32, h as u32)
+                // Only the size the probe admitted is allocated; any other layer gets an
+                // empty buffer and the read is refused below.
+                if (size.width(), size.height()) == (width as usize, height as usize) {
+                    image::Rgba32FImage::new(width, height)
+                } else {
+                    image::Rgba32FImage::new(0, 0)
+                }
             },
             |buffer, position, (r, g, b, a): (f32, f32, f32, f32)| {
-                buffer.put_pixel(
-                    position.x() as u32,
-                    position.y() as u32,
-                    image::Rgba([r, g, b, a]),
-                );
+                let (x, y) = (position.x() as u32, position.y() as u32);
+                if x < buffer.width() && y < buffer.height() {
+                    buffer.put_pixel(x, y, image::Rgba([r, g, b, a]));
+                }
             },
         )
         .first_valid_layer()
@@ -412,6 +427,44 @@ mod tests {
         assert_eq!((d.image.width(), d.image.height()), (2, 1));
         let rgb = d.image.to_rgb32f();
         assert_eq!(rgb.get_pixel(1, 0).0, [1.0, 0.5, 0.25]);
+    }
+
+    #[test]
+    fn a_multi_part_exr_is_sized_by_the_layer_decoded() {
+        // Part 0 has no colour (one depth channel, 1 × 1); part 1 is the RGB image, 3 × 2:
+        // the probe must size the file by part 1, the one the decoder reads.
+        use exr::prelude::*;
+        let depth = Layer::new(
+            (1, 1),
+            LayerAttributes::named("depth"),
+            Encoding::UNCOMPRESSED,
+            AnyChannels::sort(SmallVec::from_vec(vec![AnyChannel::new(
+                "Z",
+                FlatSamples::F32(vec![1.0]),
+            )])),
+        );
+        let colour = Layer::new(
+            (3, 2),
+            LayerAttributes::named("colour"),
+            Encoding::UNCOMPRESSED,
+            AnyChannels::sort(SmallVec::from_vec(vec![
+                AnyChannel::new("B", FlatSamples::F32(vec![0.25; 6])),
+                AnyChannel::new("G", FlatSamples::F32(vec![0.5; 6])),
+                AnyChannel::new("R", FlatSamples::F32(vec![1.0; 6])),
+            ])),
+        );
+        let img = Image::from_layers(
+            ImageAttributes::new(IntegerBounds::from_dimensions((3, 2))),
+            SmallVec::from_vec(vec![depth, colour]),
+        );
+        let mut bytes = Vec::new();
+        img.write().to_buffered(Cursor::new(&mut bytes)).unwrap();
+        let path = Path::new("parts.exr");
+        let p = probe(path, &bytes, ALL, "an image").unwrap();
+        assert_eq!((p.width, p.height), (3, 2));
+        let d = decode(path, &bytes, &p, "picture").unwrap();
+        assert_eq!((d.image.width(), d.image.height()), (3, 2));
+        assert_eq!(d.image.to_rgb32f().get_pixel(2, 1).0, [1.0, 0.5, 0.25]);
     }
 
     #[test]

@@ -19,6 +19,7 @@ mod geometry_budget;
 pub mod geotiff;
 mod gltf;
 pub mod image_guard;
+mod json_cost;
 mod obj;
 pub mod paths;
 pub mod photo;

@@ -42,7 +42,28 @@ pub(crate) fn load_obj(
 ) -> Result<Model, LoadError> {
     let bytes = paths::read_input(path, &Input::named("the file", limits::MESH), budget)
         .map_err(LoadError::Input)?;
-    check_obj_text(path, &bytes)?;
+    let counts = check_obj_text(path, &bytes)?;
+    // tobj's own working memory, from the counts the text declares, before tobj runs: its
+    // vertex arrays, the face list and the index map of `single_index`. The geometry that
+    // stays is charged once tobj is done (below); this reservation ends with the load.
+    let mut declared = GeometryTotal::default();
+    declared.add(counts.vertices, counts.triangles, 1);
+    declared.check_totals(path)?;
+    let _parsing = budget
+        .reserve(
+            || {
+                format!(
+                    "parsing the OBJ ({} triangles, {} v/vt/vn lines)",
+                    super::error::group(counts.triangles),
+                    super::error::group(counts.vertices + counts.texcoords + counts.normals)
+                )
+            },
+            counts.parse_bytes(),
+        )
+        .map_err(|source| LoadError::Budget {
+            path: path.to_path_buf(),
+            error: source,
+        })?;
 
     let folder = model_folder(path);
     let warnings = RefCell::new(Vec::new());
@@ -224,7 +245,32 @@ fn numbered_lines(bytes: &[u8]) -> impl Iterator<Item = (usize, &str)> {
 /// error could not name the line), or would panic on: non-finite numbers, face indices out
 /// of range (tobj resolves relative indices with unchecked arithmetic), empty faces, and
 /// vertex colours given for some vertices but not others.
-fn check_obj_text(path: &Path, bytes: &[u8]) -> Result<(), LoadError> {
+/// What an OBJ's text declares, counted before tobj parses it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct ObjCounts {
+    vertices: u64,
+    texcoords: u64,
+    normals: u64,
+    /// Triangles after fan triangulation: a face of n corners gives n − 2.
+    triangles: u64,
+}
+
+impl ObjCounts {
+    /// An upper bound of tobj's peak while it parses (tobj 4, `triangulate` and
+    /// `single_index`, f64): per `v`/`vt`/`vn` line its own array (up to 48 bytes with a
+    /// vertex colour); per triangle up to three new unified vertices (position, normal, uv
+    /// and colour, 88 bytes each), its indices (12), its face record (about 72) and the
+    /// unifying map's entries (about 96).
+    fn parse_bytes(&self) -> u64 {
+        const PER_LINE: u64 = 48;
+        const PER_TRIANGLE: u64 = 3 * 88 + 12 + 72 + 96;
+        (self.vertices + self.texcoords + self.normals)
+            .saturating_mul(PER_LINE)
+            .saturating_add(self.triangles.saturating_mul(PER_TRIANGLE))
+    }
+}
+
+fn check_obj_text(path: &Path, bytes: &[u8]) -> Result<ObjCounts, LoadError> {
     let syntax = |line: usize, problem: String| LoadError::ObjSyntax {
         path: path.to_path_buf(),
         line,
@@ -242,6 +288,7 @@ fn check_obj_text(path: &Path, bytes: &[u8]) -> Result<(), LoadError> {
         }
     }
     let mut so_far = [0usize; 3];
+    let mut triangles = 0u64;
     let mut first_vertex_has_colour = None;
     for (number, line) in numbered_lines(bytes) {
         let mut words = line.split_whitespace();
@@ -251,7 +298,8 @@ fn check_obj_text(path: &Path, bytes: &[u8]) -> Result<(), LoadError> {
             Some("vt") => 1,
             Some("vn") => 2,
             Some("f") => {
-                check_face(words, &totals, &so_far).map_err(|p| syntax(number, p))?;
+                let corners = check_face(words, &totals, &so_far).map_err(|p| syntax(number, p))?;
+                triangles = triangles.saturating_add(corners.saturating_sub(2) as u64);
                 continue;
             }
             _ => continue,
@@ -275,15 +323,20 @@ fn check_obj_text(path: &Path, bytes: &[u8]) -> Result<(), LoadError> {
             }
         }
     }
-    Ok(())
+    Ok(ObjCounts {
+        vertices: totals[0] as u64,
+        texcoords: totals[1] as u64,
+        normals: totals[2] as u64,
+        triangles,
+    })
 }
 
-/// Checks the `v/vt/vn` references of one `f` line.
+/// Checks the `v/vt/vn` references of one `f` line; returns its number of corners.
 fn check_face<'a>(
     corners: impl Iterator<Item = &'a str>,
     totals: &[usize; 3],
     so_far: &[usize; 3],
-) -> Result<(), String> {
+) -> Result<usize, String> {
     const WHAT: [&str; 3] = ["vertex", "texture coordinate", "normal"];
     const PLURAL: [&str; 3] = ["vertices", "texture coordinates", "normals"];
     let mut count = 0;
@@ -320,7 +373,7 @@ fn check_face<'a>(
     if count == 0 {
         return Err("face has no vertices".to_owned());
     }
-    Ok(())
+    Ok(count)
 }
 
 /// Where one MTL file's materials came from, so that `map_Kd` resolves against its folder.

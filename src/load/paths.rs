@@ -6,9 +6,10 @@
 //!   and symlinks pointing out of the folder are refused, for OBJ as for glTF.
 //! - Only regular files are read: a directory, a FIFO or a device (`/dev/zero` behind a
 //!   symlink) is refused with what it is, not read to exhaustion.
-//! - The size is checked before reading, against a per-kind limit and the run's
-//!   [`MemoryBudget`], and the read itself stops one byte past the limit, so a file that
-//!   grows while it is read cannot slip through.
+//! - The size is checked before reading, against a per-kind limit and what the run's
+//!   [`MemoryBudget`] has left, and the read itself stops one byte past the size checked, so
+//!   a file that grows while it is read (or reports size 0, as /proc files do) cannot slip
+//!   through; the opened handle is checked to be the regular file the path was.
 
 use crate::budget::{BudgetError, ByteSize, MemoryBudget};
 use std::io::Read;
@@ -177,7 +178,9 @@ pub fn resolve(path: &Path, input: &Input<'_>) -> Result<(PathBuf, u64), InputEr
     Ok((canonical, size))
 }
 
-/// Reads the whole file under the policy, charging its bytes to `budget` for the run.
+/// Reads the whole file under the policy. Its bytes must fit in what `budget` has left; they
+/// are not charged for the run, since a loader parses and drops them and charges what it
+/// keeps (the decoded pixels, the vertices, the soundings) itself.
 pub fn read_input(
     path: &Path,
     input: &Input<'_>,
@@ -185,7 +188,7 @@ pub fn read_input(
 ) -> Result<Vec<u8>, InputError> {
     let (canonical, size) = resolve(path, input)?;
     budget
-        .charge(|| format!("{} ({})", input.what, path.display()), size)
+        .check(|| format!("{} ({})", input.what, path.display()), size)
         .map_err(|source| InputError::Budget {
             path: path.to_path_buf(),
             source,
@@ -196,17 +199,30 @@ pub fn read_input(
         source,
     };
     let file = std::fs::File::open(&canonical).map_err(io)?;
-    let mut bytes = Vec::with_capacity(usize::try_from(size).unwrap_or(0));
-    // One byte more than the limit: a file that grew since `resolve` is caught, not read on.
-    file.take(input.max_bytes.saturating_add(1))
-        .read_to_end(&mut bytes)
-        .map_err(io)?;
-    if bytes.len() as u64 > input.max_bytes {
-        return Err(InputError::TooLarge {
+    // The opened file itself must be the regular file checked: the path could have been
+    // swapped for a FIFO or a device in between.
+    let opened = file.metadata().map_err(io)?;
+    if !opened.is_file() {
+        return Err(InputError::NotAFile {
             path: path.to_path_buf(),
             what: input.what.to_owned(),
-            size: bytes.len() as u64,
-            limit: input.max_bytes,
+            kind: file_kind(&opened),
+        });
+    }
+    // At most one byte more than the size checked: a file that grew since (or a special
+    // file reporting size 0, as in /proc) is caught, not read on.
+    let mut bytes = Vec::with_capacity(usize::try_from(size).unwrap_or(0));
+    file.take(size.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > size {
+        return Err(InputError::Io {
+            path: path.to_path_buf(),
+            what: input.what.to_owned(),
+            source: std::io::Error::other(format!(
+                "the file grew while it was read (from {size} bytes); read it again when it is \
+                 complete"
+            )),
         });
     }
     Ok(bytes)
@@ -288,7 +304,6 @@ mod tests {
             ),
             "{err}"
         );
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[cfg(unix)]
@@ -304,7 +319,6 @@ mod tests {
         )
         .unwrap_err();
         assert!(err.to_string().contains("a character device"), "{err}");
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[cfg(unix)]
@@ -326,7 +340,6 @@ mod tests {
         // The same file named directly is fine.
         let bytes = read_input(&link, &Input::named("x", 100), &MemoryBudget::new(1000)).unwrap();
         assert_eq!(bytes, b"1234");
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
@@ -348,8 +361,8 @@ mod tests {
                 .len(),
             50
         );
-        assert_eq!(budget.used(), 50);
-        std::fs::remove_dir_all(&dir).unwrap();
+        // Checked against what is left, not charged: the loader charges what it keeps.
+        assert_eq!(budget.used(), 0);
     }
 
     #[test]

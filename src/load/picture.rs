@@ -116,8 +116,6 @@ pub fn read_picture_size(path: &Path, budget: &MemoryBudget) -> Result<(u32, u32
         "a PNG or OpenEXR image",
     )
     .map_err(|e| guard_error(path, e))?;
-    // The bytes were only looked at: give their charge back.
-    budget.release_charge(bytes.len() as u64);
     Ok((probe.width, probe.height))
 }
 

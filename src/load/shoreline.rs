@@ -58,6 +58,17 @@ pub fn load_shoreline(path: &Path, budget: &MemoryBudget) -> Result<Shoreline, S
         budget,
     )?;
     let lines = if geojson {
+        // serde_json's `Value` tree is many times its text (a number is a 32-byte value, an
+        // object a map): held while the features are read.
+        let _parsed = budget
+            .reserve(
+                || "parsing the GeoJSON".to_owned(),
+                super::json_cost::parsed_bytes(&bytes, super::json_cost::VALUE_TREE),
+            )
+            .map_err(|error| SurveyLoadError::Budget {
+                path: path.to_owned(),
+                error,
+            })?;
         parse_geojson(path, &bytes)?
     } else {
         parse_csv(path, &decode_text(path, bytes)?)?

@@ -8,11 +8,11 @@
 //! run's memory budget — and the decode runs behind `catch_unwind`.
 
 use super::LoadOptions;
+use super::image_guard;
 use crate::budget::{BudgetError, MemoryBudget};
 use crate::geometry::{Texture, Wrap};
 use crate::srgb;
-use image::{DynamicImage, ImageDecoder, ImageReader, Limits};
-use std::io::Cursor;
+use image::{DynamicImage, ImageFormat};
 use std::panic::{self, AssertUnwindSafe};
 
 /// Bytes a decoded texel keeps for the run: linear f32 RGB.
@@ -45,7 +45,7 @@ pub(crate) enum TextureError {
     #[error("image has zero width or height")]
     Empty,
     #[error("cannot decode image: {0}")]
-    Decode(#[from] image::ImageError),
+    Decode(String),
     #[error("image decoder failed unexpectedly: {0}")]
     Panic(String),
 }
@@ -94,18 +94,16 @@ impl<'a> TextureDecoder<'a> {
         wrap_u: Wrap,
         wrap_v: Wrap,
     ) -> Result<Texture, TextureError> {
-        let mut reader = ImageReader::new(Cursor::new(encoded))
-            .with_guessed_format()
-            .map_err(image::ImageError::IoError)?;
-        if reader.format().is_none() {
-            return Err(TextureError::UnknownFormat);
-        }
-        let mut limits = Limits::default();
-        // RGBA16 is the widest layout PNG or JPEG decode to: 8 bytes per texel.
-        limits.max_alloc = Some(self.max_pixels.saturating_mul(8).max(1 << 20));
-        reader.limits(limits);
-        let decoder = reader.into_decoder()?;
-        let (width, height) = decoder.dimensions();
+        // The one guarded decoder (`image_guard`): the header first, nothing decoded yet.
+        let path = std::path::Path::new(name);
+        let probe = image_guard::probe(
+            path,
+            encoded,
+            &[ImageFormat::Png, ImageFormat::Jpeg],
+            "a PNG or JPEG image",
+        )
+        .map_err(guard_error)?;
+        let (width, height) = (probe.width, probe.height);
         if width == 0 || height == 0 {
             return Err(TextureError::Empty);
         }
@@ -132,14 +130,16 @@ impl<'a> TextureDecoder<'a> {
         let working = self.budget.reserve(
             || {
                 format!(
-                    "decoding the {name} ({width} × {height} texels, {} bytes per texel \
-                     while decoding, {KEPT_BYTES_PER_TEXEL} kept)",
-                    decoder.color_type().bytes_per_pixel()
+                    "decoding the {name} ({width} × {height} texels, {} bytes while \
+                     decoding, {KEPT_BYTES_PER_TEXEL} per texel kept)",
+                    crate::budget::ByteSize(probe.decoded_bytes)
                 )
             },
-            kept.saturating_add(decoder.total_bytes()),
+            kept.saturating_add(probe.decoded_bytes),
         )?;
-        let image = DynamicImage::from_decoder(decoder)?;
+        let image = image_guard::decode(path, encoded, &probe, "texture")
+            .map_err(guard_error)?
+            .image;
         let texels = linear_texels(&image);
         drop(image);
         drop(working);
@@ -155,6 +155,22 @@ impl<'a> TextureDecoder<'a> {
             wrap_u,
             wrap_v,
         })
+    }
+}
+
+/// The guard's error as a texture's: the loaders name the texture themselves, so the guard's
+/// leading "name: " is dropped.
+fn guard_error(e: image_guard::ImageGuardError) -> TextureError {
+    use image_guard::ImageGuardError as G;
+    match e {
+        G::UnsupportedFormat { .. } => TextureError::UnknownFormat,
+        G::Empty { .. } => TextureError::Empty,
+        G::Budget { source, .. } => TextureError::Budget(source),
+        G::TooLarge { .. } => TextureError::Decode(e.to_string()),
+        G::Decode { message, .. } if message.starts_with("the decoder failed unexpectedly") => {
+            TextureError::Panic(message)
+        }
+        G::Decode { message, .. } => TextureError::Decode(message),
     }
 }
 
@@ -212,7 +228,7 @@ mod tests {
     fn png(image: &DynamicImage) -> Vec<u8> {
         let mut bytes = Vec::new();
         image
-            .write_to(&mut Cursor::new(&mut bytes), ImageFormat::Png)
+            .write_to(&mut std::io::Cursor::new(&mut bytes), ImageFormat::Png)
             .expect("encode test PNG");
         bytes
     }
