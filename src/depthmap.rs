@@ -37,6 +37,8 @@ pub enum PlanViewError {
     },
     #[error("--resolution-m {0}: must be a finite number > 0")]
     Resolution(f64),
+    #[error("{0}; or choose a coarser --resolution-m")]
+    Budget(crate::budget::BudgetError),
     #[error(transparent)]
     Resample(#[from] BathymetryError),
 }
@@ -75,13 +77,20 @@ pub fn default_contour_interval_m(deepest_m: f64) -> f64 {
         .unwrap_or(10.0 * decade)
 }
 
-/// The depth grid at `cell_m` over the water's bounding box, and its colours.
+/// Bytes the map keeps per grid cell until it is written: the depth (f32), its radiance
+/// (3 × f32), the plan's colours (3 × u8), the composed sheet with its margins (RGBA, about
+/// 1.5 × the plan) and the encoders' buffers, rounded up.
+pub const BYTES_PER_CELL: u64 = 64;
+
+/// The depth grid at `cell_m` over the water's bounding box, and its colours; the grid's
+/// memory is charged to `budget` before it is allocated.
 pub fn plan_view(
     tin: &Tin,
     lighting: &Lighting,
     cell_m: f64,
     exposure_ev100: f64,
     tone_map: ToneMap,
+    budget: &crate::budget::MemoryBudget,
 ) -> Result<PlanView, PlanViewError> {
     if !(cell_m.is_finite() && cell_m > 0.0) {
         return Err(PlanViewError::Resolution(cell_m));
@@ -97,6 +106,14 @@ pub fn plan_view(
             cell_m,
         });
     }
+    budget
+        .charge(
+            || format!("a {width} × {height} depth map at {cell_m} m cells"),
+            (width as u64)
+                .saturating_mul(height as u64)
+                .saturating_mul(BYTES_PER_CELL),
+        )
+        .map_err(PlanViewError::Budget)?;
     let grid = resample(tin, north_west, cell_m, width, height)?;
     let deepest_m = grid
         .depth_m

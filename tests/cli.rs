@@ -337,3 +337,28 @@ fn a_camera_inside_a_mesh_is_warned_about() {
         "{stderr}"
     );
 }
+
+/// Review of issue #15: `depthmap` took `--memory-limit` but charged nothing of its grid.
+#[test]
+fn a_depth_map_too_fine_for_the_budget_is_refused_before_it_is_drawn() {
+    let dir = scratch("depthmap-budget");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/bay.toml");
+    let out = dir.join("map.png");
+    let result = aquatint()
+        .arg("depthmap")
+        .arg(&scene)
+        .arg("-o")
+        .arg(&out)
+        .args(["--resolution-m", "0.25", "--memory-limit", "96M", "--quiet"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("depth map at 0.25 m cells")
+            && stderr.contains("--memory-limit")
+            && stderr.contains("coarser --resolution-m"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+}

@@ -100,8 +100,15 @@ pub fn run(args: DepthmapArgs) -> anyhow::Result<()> {
         exposure.is_finite(),
         "--exposure-ev100 {exposure}: must be a finite number"
     );
-    let plan = plan_view(&tin, &lighting, cell_m, exposure, scene.output.tone_map)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", scene.source.display()))?;
+    let plan = plan_view(
+        &tin,
+        &lighting,
+        cell_m,
+        exposure,
+        scene.output.tone_map,
+        &budget,
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", scene.source.display()))?;
     let contour_interval_m = match args.contours_m {
         Some(0.0) => None,
         Some(m) => Some(m),

@@ -109,6 +109,16 @@ fn compare_and_report(args: &DiffArgs) -> anyhow::Result<bool> {
         flip,
         de2000: matches!(args.metric, Metric::All | Metric::De2000),
     };
+    // The metrics' own buffers, and the heat map, before they are allocated.
+    let heatmap_bytes = if args.heatmap.is_some() {
+        u64::from(width) * u64::from(height) * 4
+    } else {
+        0
+    };
+    let _working = budget.reserve(
+        || format!("comparing {width} × {height} pixels"),
+        diff::working_bytes(width, height, &options) + heatmap_bytes,
+    )?;
     let comparison = diff::compare(&a, &b, &options)?;
     if a.bits_per_channel != b.bits_per_channel && !args.json {
         eprintln!(
