@@ -515,8 +515,9 @@ def control_points():
     many = [header]
     for i in range(4000):
         x, y, z = (i % 20) * 2.0, 50.0 + (i // 20 % 20) * 2.0, (i // 400) * 0.5
-        # A pinhole at the origin looking north (+y), focal 1000 px, centre (640, 360).
-        u, v = 640 + 1000 * x / y, 360 - 1000 * z / y
+        # A pinhole at the origin looking north (+y), focal 400 px, centre (640, 360): every
+        # point inside the 1280 × 720 survey photo, so a calibration runs on all of them.
+        u, v = 640 + 400 * x / y, 360 - 400 * z / y
         many.append(f"p{i},{x},{y},{z},{u:.4f},{v:.4f}")
     write("control_points", "repro-09-4000-points.csv", "\n".join(many) + "\n")
     write("control_points", "bad-nan.csv", header + "\n" + data_rows[0].rsplit(",", 1)[0] + ",nan\n")
@@ -537,6 +538,9 @@ def images():
     write("image_header", "small.exr", exr(6, 4))
     # Reproducer 3: an EXR whose displayWindow is 16384² around a small data window.
     write("image_header", "repro-03-exr-display-16384.exr", exr(4, 4, display=(0, 0, 16383, 16383)))
+    # The fuzzer's shape of the same cause: long and thin, within the old pixel limit (a 6 × 4
+    # data window in a 6 × 33 619 972 display window; `read_picture` allocated 2.42 GB).
+    write("image_header", "repro-03-exr-display-6x33619972.exr", exr(6, 4, display=(0, 0, 5, 33_619_971)))
     # Reproducer 4: a 633-byte JPEG whose header claims 16384 × 16384.
     write("image_header", "repro-04-jpeg-16384.jpg", jpeg(16384, 16384, b"\x00" * 500))
     # Reproducer 10: a truncated JPEG accepted without a warning.

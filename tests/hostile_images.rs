@@ -142,13 +142,15 @@ fn calibrate_reads_only_the_photos_header() {
 }
 
 /// Reproducer 5: `diff --metric rmse` computed FLIP (and failed on its limit) and held
-/// three copies of each image. Now only the metric asked for is computed.
+/// three copies of each image: 3.4 GB for two 8192² PNGs. Now only the metric asked for is
+/// computed, over one f32 copy of each. At 4096² under the 1 GiB cap: the two pictures and
+/// the exact metrics' map take about 470 MB; FLIP's planes would add about 1.4 GB.
 #[test]
 fn diff_computes_only_the_metric_asked_for() {
     let dir = scratch("diff-rmse");
     let (a, b) = (dir.join("a.png"), dir.join("b.png"));
-    solid_png(&a, 2048, 2048, 100);
-    solid_png(&b, 2048, 2048, 101);
+    solid_png(&a, 4096, 4096, 100);
+    solid_png(&b, 4096, 4096, 101);
     let out = capped(&[
         "diff",
         a.to_str().unwrap(),

@@ -131,8 +131,12 @@ pub fn run(args: DepthmapArgs) -> anyhow::Result<()> {
     let map =
         compose_map(&sheet).map_err(|e| anyhow::anyhow!("{}: {e}", scene.source.display()))?;
     write_png(&args.output, &map.to_display_image())?;
-    if let Some(raw) = &args.raw {
-        write_depth_geotiff(raw, &sheet.grid)?;
+    if let Some(raw) = &args.raw
+        && let Err(error) = write_depth_geotiff(raw, &sheet.grid)
+    {
+        // The map without the grid asked for beside it is a run half done.
+        let _ = std::fs::remove_file(&args.output);
+        return Err(error.into());
     }
     let settings = json!({
         "cell_m": cell_m,
@@ -148,7 +152,14 @@ pub fn run(args: DepthmapArgs) -> anyhow::Result<()> {
     let mut outputs = vec![&args.output];
     outputs.extend(&args.raw);
     for output in &outputs {
-        write_sidecar(output, &outputs, &scene, &settings)?;
+        if let Err(error) = write_sidecar(output, &outputs, &scene, &settings) {
+            // Outputs without their sidecars are half made: remove them and what was written.
+            for written in &outputs {
+                let _ = std::fs::remove_file(written);
+                let _ = std::fs::remove_file(sidecar_path(written));
+            }
+            return Err(error);
+        }
     }
     if !args.quiet {
         eprintln!(

@@ -72,6 +72,18 @@ pub fn render_and_write_frame(
     output: &Path,
     progress: &(dyn Fn() + Sync),
 ) -> anyhow::Result<Vec<String>> {
+    // The inputs are hashed first: one that cannot be read now fails the frame before its
+    // image is written, so no image is left without its sidecar.
+    let mut inputs = Vec::new();
+    for file in scene.input_files() {
+        inputs.push(hash_file(&file.field, &file.path)?);
+    }
+    for (mesh, files) in scene.meshes.iter().zip(&prepared.mesh_referenced_files) {
+        for file in files {
+            inputs.push(hash_file(&format!("{} (referenced)", mesh.field), file)?);
+        }
+    }
+    let scene_hash = hash_file("scene", &scene.source)?;
     let mut notes = Vec::new();
     let mut montage_record = None;
     let png_bits = format
@@ -154,15 +166,6 @@ pub fn render_and_write_frame(
         },
         "format": if format.exr { "exr".to_owned() } else { format!("png{png_bits}") },
     });
-    let mut inputs = Vec::new();
-    for file in scene.input_files() {
-        inputs.push(hash_file(&file.field, &file.path)?);
-    }
-    for (mesh, files) in scene.meshes.iter().zip(&prepared.mesh_referenced_files) {
-        for file in files {
-            inputs.push(hash_file(&format!("{} (referenced)", mesh.field), file)?);
-        }
-    }
     let sidecar = Sidecar {
         program: Program::this(),
         created_utc: utc_timestamp(std::time::SystemTime::now()),
@@ -170,14 +173,18 @@ pub fn render_and_write_frame(
             .file_name()
             .map(|f| f.to_string_lossy().into_owned())
             .unwrap_or_default(),
-        scene: hash_file("scene", &scene.source)?,
+        scene: scene_hash,
         inputs,
         // The photo camera, lens included (`camera` is the undistorted cover under k1).
         camera: prepared.photo_camera.report(),
         settings: settings_record,
         montage: montage_record,
     };
-    write_sidecar(&sidecar_path(output), &sidecar)?;
+    if let Err(error) = write_sidecar(&sidecar_path(output), &sidecar) {
+        // An image without its sidecar is an output half made: remove it.
+        let _ = std::fs::remove_file(output);
+        return Err(error.into());
+    }
     Ok(notes)
 }
 

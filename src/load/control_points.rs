@@ -33,6 +33,10 @@ const COLUMNS: [&str; 6] = ["name", "x", "y", "z", "u", "v"];
 /// so one of megabytes would make both unreadable.
 pub const MAX_NAME_CHARS: usize = 256;
 
+/// Most control points one file may hold. A photo's survey has tens of points; a hundred
+/// thousand is already a generated file, and the calibration's cost grows with the count.
+pub const MAX_POINTS: usize = 100_000;
+
 /// Why a control-point file could not be loaded: it could not be read under the input
 /// policy, or its text is wrong (with the line).
 #[derive(Debug, thiserror::Error)]
@@ -138,6 +142,12 @@ pub fn parse_control_points(
             ));
         }
         first_line_of.insert(name, line);
+        if points.len() == MAX_POINTS {
+            return Err(line_error(
+                line,
+                format!("more than {MAX_POINTS} control points; a calibration needs tens"),
+            ));
+        }
         points.push(ControlPoint {
             name: name.to_owned(),
             site_m: DVec3::new(values[0], values[1], values[2]),

@@ -71,6 +71,11 @@ pub fn hash_file(field: &str, path: &Path) -> Result<HashedFile, OutputError> {
         source,
     };
     let mut file = std::fs::File::open(path).map_err(io)?;
+    // Only a regular file is hashed: a referenced path that became a device or FIFO (the
+    // loader refused it with a warning) would be read for ever.
+    if !file.metadata().map_err(io)?.is_file() {
+        return Err(io(std::io::Error::other("not a regular file")));
+    }
     let mut hasher = Sha256::new();
     let mut buffer = vec![0u8; 1 << 16];
     let mut bytes = 0u64;

@@ -39,6 +39,11 @@ pub struct Flag {
     pub leave_one_out_px: f64,
 }
 
+/// Most points the screening flags. Each flag is a round of refits over all the points; a
+/// survey with more mis-clicks than this needs cleaning by hand, and the rest of its errors
+/// show in the residual table.
+pub const MAX_FLAGGED: usize = 50;
+
 pub struct Screened {
     pub refined: Refined,
     pub flags: Vec<Flag>,
@@ -59,7 +64,8 @@ pub fn screen(
     let mut current = start;
     let mut flags = Vec::new();
     let p = free.count();
-    while active.len() > min_points && 2 * (active.len() - 1) >= p + 2 {
+    while active.len() > min_points && 2 * (active.len() - 1) >= p + 2 && flags.len() < MAX_FLAGGED
+    {
         let s: Vec<DVec3> = active.iter().map(|&j| site[j]).collect();
         let x: Vec<DVec2> = active.iter().map(|&j| pixels[j]).collect();
         let predicted = predicted_leave_one_out_px(&current.estimate, &s, &x, free, scale_m);
