@@ -1493,3 +1493,38 @@ fn a_gltf_of_empty_nodes_is_charged_before_it_is_parsed() {
     assert!(message.contains("--memory-limit"), "{message}");
     let _ = fs::remove_dir_all(&dir);
 }
+
+/// Issue #15: a truncated image decodes silently with grey filling its missing part; a
+/// texture cut short is now a warning of the model, as a photo cut short is.
+#[test]
+fn a_texture_cut_short_is_a_warning() {
+    let dir = scratch_dir("texture-cut-short");
+    let img = image::RgbImage::from_fn(64, 64, |x, y| {
+        image::Rgb([(x * 4) as u8, (y * 4) as u8, 90])
+    });
+    let mut jpeg = Vec::new();
+    image::DynamicImage::ImageRgb8(img)
+        .write_to(
+            &mut std::io::Cursor::new(&mut jpeg),
+            image::ImageFormat::Jpeg,
+        )
+        .unwrap();
+    jpeg.truncate(jpeg.len() * 2 / 3);
+    write(&dir, "cut.jpg", &jpeg);
+    write(&dir, "m.mtl", "newmtl tex\nKd 1 1 1\nmap_Kd cut.jpg\n");
+    let path = write(
+        &dir,
+        "m.obj",
+        "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl tex\nf 1/1 2/2 3/3\n",
+    );
+    let model = load_ok(&path);
+    assert!(
+        model
+            .warnings
+            .iter()
+            .any(|w| w.contains("cut.jpg") && w.contains("cut short")),
+        "{:?}",
+        model.warnings
+    );
+    let _ = fs::remove_dir_all(&dir);
+}

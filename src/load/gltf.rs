@@ -1147,6 +1147,9 @@ impl SceneLoader<'_> {
                 .decode(&format!("image {image}"), &bytes, wrap_u, wrap_v)
                 .map_err(|e| e.to_string())
         });
+        for warning in self.textures.take_warnings() {
+            self.warn(warning);
+        }
         match decoded {
             Ok(texture) => Some(texture),
             Err(problem) => {

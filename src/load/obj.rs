@@ -592,6 +592,9 @@ fn load_texture_file(
                 .decode(&name, &bytes, Wrap::Repeat, Wrap::Repeat)
                 .map_err(|e| e.to_string())
         });
+    for warning in decoder.take_warnings() {
+        warnings.push(format!("{}: {warning}", file.obj_path.display()));
+    }
     match decoded {
         Ok(texture) => Some(Arc::new(texture)),
         Err(e) => {

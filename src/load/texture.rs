@@ -58,6 +58,9 @@ pub(crate) struct TextureDecoder<'a> {
     max_pixels: u64,
     max_total_pixels: u64,
     total_pixels: u64,
+    /// What the decoder could live with (a JPEG cut short), each naming the texture; the
+    /// loaders pass them on as the model's warnings.
+    warnings: Vec<String>,
 }
 
 impl<'a> TextureDecoder<'a> {
@@ -67,7 +70,13 @@ impl<'a> TextureDecoder<'a> {
             max_pixels: options.max_texture_pixels,
             max_total_pixels: options.max_total_texture_pixels,
             total_pixels: 0,
+            warnings: Vec::new(),
         }
+    }
+
+    /// The warnings of the textures decoded since the last call.
+    pub(crate) fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.warnings)
     }
 
     /// Decodes an encoded PNG or JPEG into a linear RGB texture (alpha is dropped:
@@ -137,9 +146,9 @@ impl<'a> TextureDecoder<'a> {
             },
             kept.saturating_add(probe.decoded_bytes),
         )?;
-        let image = image_guard::decode(path, encoded, &probe, "texture")
-            .map_err(guard_error)?
-            .image;
+        let decoded = image_guard::decode(path, encoded, &probe, "texture").map_err(guard_error)?;
+        self.warnings.extend(decoded.warnings);
+        let image = decoded.image;
         let texels = linear_texels(&image);
         drop(image);
         drop(working);
