@@ -167,16 +167,11 @@ pub fn refine(
             &mut jac,
             (&mut plus, &mut minus),
         );
-        let mut jtj = Square::zeros(m);
-        let mut jtr = vec![0.0; m];
-        for a in 0..m {
-            for b in a..m {
-                let v: f64 = jac[a].iter().zip(&jac[b]).map(|(x, y)| x * y).sum();
-                *jtj.at_mut(a, b) = v;
-                *jtj.at_mut(b, a) = v;
-            }
-            jtr[a] = jac[a].iter().zip(&r).map(|(x, y)| x * y).sum();
-        }
+        let jtj = normal_matrix(&jac);
+        let jtr: Vec<f64> = jac
+            .iter()
+            .map(|row| row.iter().zip(&r).map(|(x, y)| x * y).sum())
+            .collect();
         let mut improved = false;
         for _ in 0..30 {
             let mut damped = jtj.clone();
@@ -210,7 +205,6 @@ pub fn refine(
     let spare = (2 * site.len()).saturating_sub(m);
     let covariance = (spare > 0)
         .then(|| {
-            let mut jtj = Square::zeros(m);
             jacobian_into(
                 &e,
                 site,
@@ -220,11 +214,7 @@ pub fn refine(
                 &mut jac,
                 (&mut plus, &mut minus),
             );
-            for a in 0..m {
-                for b in 0..m {
-                    *jtj.at_mut(a, b) = jac[a].iter().zip(&jac[b]).map(|(x, y)| x * y).sum();
-                }
-            }
+            let jtj = normal_matrix(&jac);
             inverse(&jtj).map(|inv| (inv, cost / spare as f64))
         })
         .flatten();
@@ -243,4 +233,17 @@ pub fn refine(
         focal_sigma_px: free.focal.then(|| sigma(6)).flatten(),
         k1_sigma: free.k1.then(|| sigma(k1_index)).flatten(),
     }
+}
+/// JᵀJ of the Jacobian held row by row (one row per free parameter).
+fn normal_matrix(jac: &[Vec<f64>]) -> Square {
+    let m = jac.len();
+    let mut jtj = Square::zeros(m);
+    for a in 0..m {
+        for b in a..m {
+            let v: f64 = jac[a].iter().zip(&jac[b]).map(|(x, y)| x * y).sum();
+            *jtj.at_mut(a, b) = v;
+            *jtj.at_mut(b, a) = v;
+        }
+    }
+    jtj
 }
