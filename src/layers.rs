@@ -7,10 +7,10 @@ use crate::composite::montage::MontageLayers;
 use crate::output::exr::GBufferChannels;
 use crate::raster::gbuffer::{GSample, SurfaceKind};
 use crate::raster::sample_offsets;
+use crate::render::frame::{Tiling, render_frame, setup_frame};
 use crate::render::lens_warp::distort;
-use crate::render::{Pass, PreparedScene, RenderSettings, render_passes};
+use crate::render::{Film, FilmTile, Pass, PreparedScene, RenderSettings};
 use glam::Vec2;
-use rayon::prelude::*;
 
 /// Everything one render gives.
 pub struct LayeredRender {
@@ -44,49 +44,127 @@ pub fn channel_pass(samples_per_pixel: u32) -> usize {
         .unwrap_or(0)
 }
 
+/// The film of [`render_layers`]: every pixel's sums over the whole frame.
+pub struct LayersFilm {
+    width: u32,
+    sums: Vec<Accumulator>,
+    channels: GBufferChannels,
+    /// The pass whose G-buffer gives the channels (`channel_pass`).
+    chosen: usize,
+    proposed: Vec<std::ops::Range<u32>>,
+}
+
+/// One tile's sums, and its channel pass's G-buffer values.
+pub struct LayersTile {
+    rows: std::ops::Range<u32>,
+    sums: Vec<Accumulator>,
+    channels: GBufferChannels,
+    chosen: usize,
+    proposed: Vec<std::ops::Range<u32>>,
+}
+
+impl LayersFilm {
+    /// The bytes the film keeps per pixel (the sums and the channels).
+    pub const BYTES_PER_PIXEL: u64 = std::mem::size_of::<Accumulator>() as u64 + 24;
+
+    pub fn new(prepared: &PreparedScene, settings: &RenderSettings) -> LayersFilm {
+        let (width, height) = (prepared.camera.width(), prepared.camera.height());
+        LayersFilm {
+            width,
+            sums: vec![Accumulator::default(); width as usize * height as usize],
+            channels: GBufferChannels::new(width, height),
+            chosen: channel_pass(settings.samples_per_pixel),
+            proposed: prepared.proposed_triangles.clone(),
+        }
+    }
+}
+
+impl Film for LayersFilm {
+    type Tile = LayersTile;
+    type Error = std::convert::Infallible;
+
+    fn tile(&self, rows: std::ops::Range<u32>) -> LayersTile {
+        let n = self.width as usize * rows.len();
+        LayersTile {
+            sums: vec![Accumulator::default(); n],
+            channels: GBufferChannels::new(self.width, rows.len() as u32),
+            rows,
+            chosen: self.chosen,
+            proposed: self.proposed.clone(),
+        }
+    }
+
+    fn merge(&mut self, tile: LayersTile) -> Result<(), Self::Error> {
+        let start = tile.rows.start as usize * self.width as usize;
+        let end = start + tile.sums.len();
+        self.sums[start..end].copy_from_slice(&tile.sums);
+        let (c, t) = (&mut self.channels, &tile.channels);
+        c.depth_m[start..end].copy_from_slice(&t.depth_m);
+        c.normal[start..end].copy_from_slice(&t.normal);
+        c.water_depth_m[start..end].copy_from_slice(&t.water_depth_m);
+        Ok(())
+    }
+}
+
+impl FilmTile for LayersTile {
+    fn add_pass(&mut self, pass: &Pass) {
+        let w = pass.weight;
+        let proposed = &self.proposed;
+        let is_proposed = |g: &GSample| {
+            g.kind == SurfaceKind::Opaque && proposed.iter().any(|r| r.contains(&g.triangle))
+        };
+        for ((acc, g), radiance) in self
+            .sums
+            .iter_mut()
+            .zip(&pass.gbuffer.samples)
+            .zip(pass.radiance)
+        {
+            // The same `+= w · v` per channel as `render::render`: identical bytes.
+            let add = |sum: &mut [f32; 3]| {
+                for (s, v) in sum.iter_mut().zip(radiance) {
+                    *s += w * v;
+                }
+            };
+            add(&mut acc.beauty);
+            if g.kind == SurfaceKind::Water {
+                add(&mut acc.water);
+                acc.water_cover += w;
+            } else if is_proposed(g) {
+                add(&mut acc.model);
+                acc.model_cover += w;
+            }
+        }
+        if pass.index == self.chosen {
+            self.channels.fill_from(pass.gbuffer);
+        }
+    }
+}
+
 /// Renders `prepared` once and sorts every sample into the layers.
 pub fn render_layers(
     prepared: &PreparedScene,
     settings: &RenderSettings,
     progress: &(dyn Fn() + Sync),
 ) -> LayeredRender {
+    render_layers_tiled(prepared, settings, Tiling::default(), progress)
+}
+
+/// As [`render_layers`], with the frame cut into tiles as `tiling` says (the layers do not
+/// depend on it).
+pub fn render_layers_tiled(
+    prepared: &PreparedScene,
+    settings: &RenderSettings,
+    tiling: Tiling,
+    progress: &(dyn Fn() + Sync),
+) -> LayeredRender {
     // The passes' pixels: the undistorted cover's when the lens has distortion.
     let (width, height) = (prepared.camera.width(), prepared.camera.height());
-    let n = width as usize * height as usize;
-    let mut sums = vec![Accumulator::default(); n];
-    let mut channels = GBufferChannels::new(width, height);
-    let chosen = channel_pass(settings.samples_per_pixel);
-    let proposed = &prepared.proposed_triangles;
-    let is_proposed = |g: &GSample| {
-        g.kind == SurfaceKind::Opaque && proposed.iter().any(|r| r.contains(&g.triangle))
-    };
-    let mut index = 0;
-    render_passes(prepared, settings, progress, &mut |pass: &Pass| {
-        let w = pass.weight;
-        sums.par_iter_mut()
-            .zip(pass.gbuffer.samples.par_iter())
-            .zip(pass.radiance.par_iter())
-            .for_each(|((acc, g), radiance)| {
-                // The same `+= w · v` per channel as `render::render`: identical bytes.
-                let add = |sum: &mut [f32; 3]| {
-                    for (s, v) in sum.iter_mut().zip(radiance) {
-                        *s += w * v;
-                    }
-                };
-                add(&mut acc.beauty);
-                if g.kind == SurfaceKind::Water {
-                    add(&mut acc.water);
-                    acc.water_cover += w;
-                } else if is_proposed(g) {
-                    add(&mut acc.model);
-                    acc.model_cover += w;
-                }
-            });
-        if index == chosen {
-            channels.fill_from(pass.gbuffer);
-        }
-        index += 1;
-    });
+    let setup = setup_frame(prepared, settings, tiling);
+    let mut film = LayersFilm::new(prepared, settings);
+    let Ok(()) = render_frame(prepared, &setup, &mut film, progress);
+    let LayersFilm {
+        sums, mut channels, ..
+    } = film;
     for (mask, acc) in channels.water_mask.iter_mut().zip(&sums) {
         *mask = acc.water_cover;
     }

@@ -11,8 +11,8 @@ use crate::load::albedo_map::{AlbedoMap, load_albedo_map};
 use crate::load::{
     LoadError, LoadOptions, SurveyLoadError, load_model, load_shoreline, load_soundings,
 };
-use crate::raster::gbuffer::{GBuffer, SurfaceKind};
-use crate::raster::{self, Coverage, RasterScene, RasterTarget, SunShadows, WaterPlane};
+use crate::raster::gbuffer::GBuffer;
+use crate::raster::{self, RasterScene, RasterTarget, WaterPlane};
 use crate::scene::{BathymetrySpec, BottomPath, Scene};
 use crate::shade::wave_jets::PixelWaveJets;
 use crate::shade::{self, FrameLighting, Lighting, SpectralLighting, SunOnWater};
@@ -20,14 +20,18 @@ use crate::sky::glint::cox_munk_slope_variance;
 use crate::sky::rough_reflection::TESTED_SLOPE_VARIANCE;
 use crate::waves::filter_bank::FilterBank;
 use crate::waves::frame_waves::FrameWaves;
-use crate::waves::near_field::{COST_MODEL, FootprintCensus, NearFieldGrid, NearFieldPlan};
+use crate::waves::near_field::FootprintCensus;
 use crate::waves::spectrum::{WindError, wind_speed_at_height, wind_waves};
 use crate::waves::stokes::{StokesWave, WaveError};
 use glam::{DVec3, Vec2, Vec3};
 use std::time::{Duration, Instant};
 
+pub mod film;
+pub mod frame;
 pub mod lens_warp;
 pub mod view_check;
+
+pub use film::{Film, FilmTile, Pass};
 
 /// Image size, sampling and time for one render (the scene's `[output]`, possibly
 /// overridden).
@@ -562,7 +566,7 @@ fn scan_convert(
 
 /// The water samples' bumped normals (from the frame's per-pixel `wave_jets` when given,
 /// else summed per sample) and their bottom points along the refracted rays.
-fn resolve_water(
+pub(crate) fn resolve_water(
     prepared: &PreparedScene,
     waves: &FrameWaves,
     wave_jets: Option<&PixelWaveJets>,
@@ -599,196 +603,52 @@ fn resolve_water(
     );
 }
 
-/// Renders the prepared scene: one G-buffer + shade pass per sample offset, averaged.
-/// `progress` is called once per finished band of each pass (see `progress_total`).
-/// With lens distortion the passes draw the undistorted cover (`prepared.camera`) and the
-/// average is resampled to the photo camera's pixels.
+/// Renders the prepared scene: one G-buffer + shade pass per sample offset, averaged, tile
+/// by tile (`frame`). `progress` is called once per finished band of each pass (see
+/// `progress_total`). With lens distortion the passes draw the undistorted cover
+/// (`prepared.camera`) and the average is resampled to the photo camera's pixels.
 pub fn render(
     prepared: &PreparedScene,
     settings: &RenderSettings,
     progress: &(dyn Fn() + Sync),
 ) -> HdrImage {
-    use rayon::prelude::*;
-    let (width, height) = (prepared.camera.width(), prepared.camera.height());
-    let mut image = HdrImage::new(width, height);
-    render_passes(prepared, settings, progress, &mut |pass| {
-        image
-            .pixels
-            .par_iter_mut()
-            .zip(pass.radiance.par_iter())
-            .for_each(|(out, radiance)| {
-                for (o, v) in out.iter_mut().zip(radiance) {
-                    *o += pass.weight * v;
-                }
-            });
-    });
-    if prepared.photo_camera.is_linear() {
-        image
-    } else {
-        lens_warp::distort(&image, &prepared.camera, &prepared.photo_camera)
-    }
+    render_tiled(prepared, settings, frame::Tiling::default(), progress)
 }
 
-/// One finished sample pass: its G-buffer and the radiance of each of its samples, in the
-/// pixels of `prepared.camera` (the undistorted cover when the lens has distortion).
-pub struct Pass<'a> {
-    /// The sample offset inside the pixel, in [0, 1)².
-    pub offset: Vec2,
-    /// The pass's share of the pixel (1 / number of passes).
-    pub weight: f32,
-    pub gbuffer: &'a GBuffer,
-    pub radiance: &'a [[f32; 3]],
-}
-
-/// Runs one G-buffer + shade pass per sample offset and hands each to `each` (in the order
-/// of `raster::sample_offsets`), so that callers can sort samples into layers (montage,
-/// EXR channels) as well as average them.
-pub fn render_passes(
+/// As [`render`], with the frame cut into tiles as `tiling` says (the image does not depend
+/// on it).
+pub fn render_tiled(
     prepared: &PreparedScene,
     settings: &RenderSettings,
+    tiling: frame::Tiling,
     progress: &(dyn Fn() + Sync),
-    each: &mut dyn FnMut(&Pass),
-) {
-    let (width, height) = (prepared.camera.width(), prepared.camera.height());
-    let offsets = raster::sample_offsets(settings.samples_per_pixel);
-    let weight = 1.0 / offsets.len() as f32;
-    // One set of raster buffers for every pass: no allocation per pass.
-    let mut target = RasterTarget::new(width, height);
-    let mut radiance = vec![[0.0f32; 3]; width as usize * height as usize];
-    // With several samples per pixel, the waves are summed once per pixel, where the first
-    // pass sees water, and extrapolated to the pixel's samples (`shade::wave_jets`).
-    let use_jets = offsets.len() > 1 && prepared.sun_on_water() != SunOnWater::Mirror;
-    let mut wave_jets = None;
-    // Likewise the sky's reflection through the glint lobe, at each jet's centre, where the
-    // frame takes it (`shade::sky_lobes`).
-    let mut sky_lobes = None;
-    // The frame's waves (and its near-field grid) are set up from the first pass.
-    let mut waves = None;
-    let mut mirror = prepared.mirrored.as_ref().map(|_| {
-        (
-            RasterTarget::new(width, height),
-            Coverage::new(width, height),
-        )
-    });
-    let mut shadows: Option<SunShadows> = None;
-    for (pass, offset) in offsets.into_iter().enumerate() {
-        scan_convert(prepared, offset, &mut target, progress);
-        let waves = waves.get_or_insert_with(|| frame_waves(prepared, settings, &target.gbuffer));
-        if use_jets && wave_jets.is_none() {
-            let jets = self::wave_jets(prepared, waves, &target.gbuffer);
-            if prepared.sun_on_water() == SunOnWater::Lobe {
-                sky_lobes = shade::PixelSkyLobes::compute(
-                    &jets,
-                    &prepared.lighting,
-                    prepared.level_render as f64,
-                );
-            }
-            wave_jets = Some(jets);
-        }
-        resolve_water(prepared, waves, wave_jets.as_ref(), &mut target);
-        // The mirrored view, only where the pass sees water.
-        let reflecting = match (&prepared.mirrored, &mut mirror) {
-            (Some(geometry), Some((m, drawn))) if sees_water(&target.gbuffer) => {
-                raster::render_gbuffer_into(geometry, &prepared.camera, offset, None, m, &|| {});
-                drawn.fill_from(&m.visibility);
-                Some((&*m, &*drawn))
-            }
-            _ => None,
-        };
-        // The shadow maps are fitted to what the first pass sees (direct and mirrored); the
-        // later passes' samples lie within a pixel of those.
-        if pass == 0
-            && let Some(to_sun) = prepared.shadow_sun
-        {
-            let receivers = shadow_receivers(
-                &target.gbuffer,
-                reflecting.map(|(m, _)| &m.gbuffer),
-                prepared.level_render,
-            );
-            shadows = SunShadows::build(
-                to_sun,
-                &prepared.geometry,
-                &receivers,
-                shadow_map_resolution(width, height),
-            );
-        }
-        let view = reflecting.map(|(m, drawn)| shade::MirrorView {
-            gbuffer: &m.gbuffer,
-            drawn,
-            camera: &prepared.camera,
-            sample_offset: offset,
-            lighting: &prepared.lighting,
-            shadows: shadows.as_ref(),
-            level_render: prepared.level_render,
-        });
-        // Shaded with weight 1 into a cleared buffer: 0 + 1·v is v exactly, so `render`'s
-        // sum of weight · v is bit-identical to shading with the weight directly.
-        radiance.fill([0.0; 3]);
-        shade::shade_into_with(
-            &target.gbuffer,
-            &prepared.camera,
-            offset,
-            &prepared.lighting,
-            prepared.sun_on_water(),
-            &shade::MeshLight {
-                shadows: shadows.as_ref(),
-                reflection: view.as_ref(),
-            },
-            sky_lobes.as_ref(),
-            1.0,
-            &mut radiance,
-        );
-        each(&Pass {
-            offset,
-            weight,
-            gbuffer: &target.gbuffer,
-            radiance: &radiance,
-        });
+) -> HdrImage {
+    let setup = frame::setup_frame(prepared, settings, tiling);
+    let mut film = film::HdrFilm::new(prepared.camera.width(), prepared.camera.height());
+    let Ok(()) = frame::render_frame(prepared, &setup, &mut film, progress);
+    if prepared.photo_camera.is_linear() {
+        film.image
+    } else {
+        lens_warp::distort(&film.image, &prepared.camera, &prepared.photo_camera)
     }
 }
 
 /// The frame's waves at the settings' time, with the near field's long waves baked into a
-/// grid when that saves work over the water of `gbuffer` (the frame's first pass).
+/// grid when that saves work over the water of `gbuffer` (a whole frame's first pass), or of
+/// the census the scene was given.
 pub fn frame_waves<'a>(
     prepared: &'a PreparedScene,
     settings: &RenderSettings,
     gbuffer: &GBuffer,
 ) -> FrameWaves<'a> {
-    let near_field = (prepared.near_field_grid && !prepared.waves.is_empty())
-        .then(|| match &prepared.wave_census {
-            Some(census) => NearFieldPlan::choose(&prepared.waves, census, &COST_MODEL),
-            None => {
-                let census = shade::wave_normals::footprint_census(gbuffer, &prepared.camera);
-                NearFieldPlan::choose(&prepared.waves, &census, &COST_MODEL)
-            }
-        })
-        .flatten()
-        .and_then(|plan| {
-            // Only a grid under 4 × 4 points is refused, and a plan has at least 37 × 37.
-            NearFieldGrid::bake(
-                plan,
-                &prepared.waves,
-                prepared.explicit_wave_count,
-                settings.time_s,
-            )
-            .ok()
-        });
-    FrameWaves {
-        explicit: &prepared.explicit_bank,
-        wind: &prepared.wind_bank,
-        near_field,
-        time_s: settings.time_s,
-    }
+    let census = match &prepared.wave_census {
+        Some(census) => census.clone(),
+        None => shade::wave_normals::footprint_census(gbuffer, &prepared.camera),
+    };
+    frame::frame_waves_from_census(prepared, settings, &census)
 }
 
-/// The census of the water pixels of the first sample pass, by footprint: what a frame plans
-/// its near-field grid from (one scan conversion).
-pub fn water_census(prepared: &PreparedScene, settings: &RenderSettings) -> FootprintCensus {
-    let mut target = RasterTarget::new(prepared.camera.width(), prepared.camera.height());
-    let offset = raster::sample_offsets(settings.samples_per_pixel)[0];
-    scan_convert(prepared, offset, &mut target, &|| {});
-    shade::wave_normals::footprint_census(&target.gbuffer, &prepared.camera)
-}
+pub use frame::water_census;
 
 /// The frame's per-pixel wave jets, for the pixels whose sample in `gbuffer` is water.
 pub fn wave_jets(prepared: &PreparedScene, waves: &FrameWaves, gbuffer: &GBuffer) -> PixelWaveJets {
@@ -799,35 +659,4 @@ pub fn wave_jets(prepared: &PreparedScene, waves: &FrameWaves, gbuffer: &GBuffer
         waves,
         prepared.wind_slope_variance,
     )
-}
-
-fn sees_water(gbuffer: &GBuffer) -> bool {
-    gbuffer.samples.iter().any(|g| g.kind == SurfaceKind::Water)
-}
-
-/// Every surface point a pass sees, directly or in the water's mirror (there at its real,
-/// unmirrored position), in render coordinates: where the shadow maps need texels.
-fn shadow_receivers(direct: &GBuffer, mirrored: Option<&GBuffer>, level_render: f32) -> Vec<Vec3> {
-    let seen = |g: &&raster::gbuffer::GSample| g.kind != SurfaceKind::Sky;
-    let mut points: Vec<Vec3> = direct
-        .samples
-        .iter()
-        .filter(seen)
-        .map(|g| g.position)
-        .collect();
-    if let Some(m) = mirrored {
-        points.extend(
-            m.samples
-                .iter()
-                .filter(seen)
-                .map(|g| raster::mirror::mirror_point(g.position, level_render)),
-        );
-    }
-    points
-}
-
-/// Texels on a side of each shadow cascade: the image's larger side, so a cascade's texel is
-/// about a pixel's footprint across the receivers it covers, within [512, 2048].
-fn shadow_map_resolution(width: u32, height: u32) -> usize {
-    (width.max(height) as usize).clamp(512, 2048)
 }

@@ -33,12 +33,13 @@ fn coverage(triangles: &[[(f64, f64); 3]], width: u32, height: u32) -> Vec<u32> 
             )
         })
         .collect();
-    let bins = bin(&setups, height);
+    let bins = bin(&setups, 0, height);
     let mut cells: Vec<u32> = vec![0; (width * height) as usize];
     scan_convert(
         &setups,
         &bins,
         width,
+        0,
         CENTRE,
         &mut cells,
         |c: &mut u32, _: &Fragment| *c += 1,

@@ -43,7 +43,7 @@ impl GBufferChannels {
     }
 
     /// Depth, normal and water depth from one pass's G-buffer (the water mask is the
-    /// caller's: a share over all passes).
+    /// caller's: a share over all passes), for the channels' first rows.
     pub fn fill_from(&mut self, gbuffer: &GBuffer) {
         for (i, g) in gbuffer.samples.iter().enumerate() {
             let sky = g.kind == SurfaceKind::Sky;

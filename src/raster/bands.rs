@@ -24,13 +24,18 @@ pub struct Fragment {
     pub inv_w: f32,
 }
 
-/// For each band, the indices of the set-up triangles overlapping it, in submission order.
-pub fn bin(setups: &[TriangleSetup], height: u32) -> Vec<Vec<u32>> {
+/// For each band of the frame rows `y0 .. y0 + height` (bands of [`BAND_ROWS`] from `y0`),
+/// the indices of the set-up triangles overlapping it, in submission order.
+pub fn bin(setups: &[TriangleSetup], y0: u32, height: u32) -> Vec<Vec<u32>> {
     let bands = (height as usize).div_ceil(BAND_ROWS);
     let mut bins = vec![Vec::new(); bands];
+    let (top, bottom) = (i64::from(y0), i64::from(y0) + i64::from(height) - 1);
     for (i, t) in setups.iter().enumerate() {
-        let first = t.py_min as usize / BAND_ROWS;
-        let last = t.py_max as usize / BAND_ROWS;
+        if t.py_max < top || t.py_min > bottom {
+            continue;
+        }
+        let first = (t.py_min.max(top) - top) as usize / BAND_ROWS;
+        let last = (t.py_max.min(bottom) - top) as usize / BAND_ROWS;
         for bin in &mut bins[first..=last] {
             bin.push(i as u32);
         }
@@ -39,7 +44,8 @@ pub fn bin(setups: &[TriangleSetup], height: u32) -> Vec<Vec<u32>> {
 }
 
 /// Calls `visit(pixel, fragment)` for every covered sample, band by band in parallel.
-/// `buffer` is the row-major target of `width` × `height` entries; `sample_offset` is the
+/// `buffer` is the row-major target of `width` entries per row over the frame rows from
+/// `y0` (the bins' rows: [`bin`]); `sample_offset` is the
 /// sample point's offset inside each pixel in fixed point (FIXED_ONE/2 = the pixel centre).
 /// `after_band` runs once per finished band (for progress reports).
 #[allow(clippy::too_many_arguments)]
@@ -47,6 +53,7 @@ pub fn scan_convert<P, F>(
     setups: &[TriangleSetup],
     bins: &[Vec<u32>],
     width: u32,
+    y0: u32,
     sample_offset: (i64, i64),
     buffer: &mut [P],
     visit: F,
@@ -61,7 +68,7 @@ pub fn scan_convert<P, F>(
         .zip(bins.par_iter())
         .enumerate()
         .for_each(|(band, (rows, triangles))| {
-            let band_y0 = (band * BAND_ROWS) as i64;
+            let band_y0 = i64::from(y0) + (band * BAND_ROWS) as i64;
             let band_y1 = band_y0 + (rows.len() / width) as i64 - 1;
             for &index in triangles {
                 draw_in_band(

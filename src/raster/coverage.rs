@@ -19,16 +19,24 @@ const WORD_BITS: usize = u64::BITS as usize;
 pub struct Coverage {
     width: u32,
     height: u32,
+    /// The frame row of the mask's first row.
+    y0: u32,
     words: Vec<u64>,
 }
 
 impl Coverage {
     /// An empty mask (nothing drawn) of `width` × `height` samples.
     pub fn new(width: u32, height: u32) -> Coverage {
+        Coverage::for_rows(width, 0, height)
+    }
+
+    /// An empty mask over the frame rows `y0 .. y0 + height`.
+    pub fn for_rows(width: u32, y0: u32, height: u32) -> Coverage {
         let samples = width as usize * height as usize;
         Coverage {
             width,
             height,
+            y0,
             words: vec![0; samples.div_ceil(WORD_BITS)],
         }
     }
@@ -53,10 +61,10 @@ impl Coverage {
             });
     }
 
-    /// Whether the sample at (`x`, `y`) (inside the mask) holds a surface.
+    /// Whether the sample at frame pixel (`x`, `y`) (inside the mask) holds a surface.
     pub fn is_drawn(&self, x: u32, y: u32) -> bool {
-        debug_assert!(x < self.width && y < self.height);
-        let i = y as usize * self.width as usize + x as usize;
+        debug_assert!(x < self.width && y >= self.y0 && y < self.y0 + self.height);
+        let i = (y - self.y0) as usize * self.width as usize + x as usize;
         self.words[i / WORD_BITS] >> (i % WORD_BITS) & 1 == 1
     }
 }

@@ -82,17 +82,27 @@ impl GSample {
     };
 }
 
-/// Row-major G-buffer of one sample per pixel.
+/// Row-major G-buffer of one sample per pixel, over the frame's rows `y0 .. y0 + height` (a
+/// tile of the frame, or all of it).
 #[derive(Clone, Debug, PartialEq)]
 pub struct GBuffer {
     pub width: u32,
     pub height: u32,
+    /// The frame row of the buffer's first row.
+    pub y0: u32,
     pub samples: Vec<GSample>,
 }
 
 impl GBuffer {
+    /// The sample of frame pixel (`x`, `y`), which must lie in the buffer's rows.
     pub fn at(&self, x: u32, y: u32) -> &GSample {
-        &self.samples[(y * self.width + x) as usize]
+        debug_assert!(y >= self.y0 && y < self.y0 + self.height);
+        &self.samples[((y - self.y0) as usize) * self.width as usize + x as usize]
+    }
+
+    /// The frame rows the buffer holds.
+    pub fn rows(&self) -> std::ops::Range<u32> {
+        self.y0..self.y0 + self.height
     }
 }
 

@@ -42,31 +42,51 @@ pub fn setup_triangles(
     camera: &PinholeCamera,
     sample_offset: Vec2,
 ) -> Vec<TriangleSetup> {
+    let all: Vec<u32> = (0..scene.triangles.len() as u32).collect();
+    setup_triangles_of(scene, camera, sample_offset, &all)
+}
+
+/// The triangle `index` of `scene` through K·R, clipped: up to 7 polygon corners.
+fn clipped(
+    scene: &RasterScene,
+    clip_from_render: &glam::DMat3,
+    planes: &ClipPlanes,
+    index: u32,
+) -> clip::ClippedPolygon {
+    let triangle = &scene.triangles[index as usize];
+    let corners: [ClipVertex; 3] = std::array::from_fn(|k| {
+        let mut bary = Vec3::ZERO;
+        bary[k] = 1.0;
+        ClipVertex {
+            clip: *clip_from_render * scene.positions[triangle.vertices[k] as usize].as_dvec3(),
+            source_bary: bary,
+        }
+    });
+    clip_triangle(corners, planes)
+}
+
+/// As [`setup_triangles`], for the triangles `indices` of `scene` (in their order): a tile's
+/// share of the frame ([`triangle_rows`]).
+pub fn setup_triangles_of(
+    scene: &RasterScene,
+    camera: &PinholeCamera,
+    sample_offset: Vec2,
+    indices: &[u32],
+) -> Vec<TriangleSetup> {
     let clip_from_render = camera.clip_from_render().as_dmat3();
     let planes = ClipPlanes::for_image(camera.width(), camera.height());
     let offset = fixed_offset(sample_offset);
     // `collect` keeps the sequential order for any rayon iterator, so the setups come out in
     // submission order whatever the thread count.
-    scene
-        .triangles
+    indices
         .par_iter()
-        .enumerate()
-        .flat_map_iter(|(index, triangle)| {
-            let corners: [ClipVertex; 3] = std::array::from_fn(|k| {
-                let mut bary = Vec3::ZERO;
-                bary[k] = 1.0;
-                ClipVertex {
-                    clip: clip_from_render
-                        * scene.positions[triangle.vertices[k] as usize].as_dvec3(),
-                    source_bary: bary,
-                }
-            });
-            let polygon = clip_triangle(corners, &planes);
+        .flat_map_iter(|&index| {
+            let polygon = clipped(scene, &clip_from_render, &planes, index);
             (1..polygon.len.saturating_sub(1)).filter_map(move |k| {
                 let v = polygon.as_slice();
                 TriangleSetup::new(
                     [v[0], v[k], v[k + 1]],
-                    index as u32,
+                    index,
                     offset,
                     camera.width(),
                     camera.height(),
@@ -76,22 +96,43 @@ pub fn setup_triangles(
         .collect()
 }
 
-/// Scan-converts `setups` into a visibility buffer of width × height samples (the nearest
-/// fragment per pixel).
+/// The frame rows each triangle of `scene` may cover a sample in, at any sample offset
+/// (`None`: none): a frame sorts its triangles into tiles once for all its passes, and each
+/// tile's pass sets up only its own.
+pub fn triangle_rows(scene: &RasterScene, camera: &PinholeCamera) -> Vec<Option<(u32, u32)>> {
+    let clip_from_render = camera.clip_from_render().as_dmat3();
+    let planes = ClipPlanes::for_image(camera.width(), camera.height());
+    let height = camera.height();
+    (0..scene.triangles.len() as u32)
+        .into_par_iter()
+        .map(|index| {
+            let polygon = clipped(scene, &clip_from_render, &planes, index);
+            let v = polygon.as_slice();
+            (1..polygon.len.saturating_sub(1))
+                .filter_map(|k| TriangleSetup::rows_at_any_offset(&[v[0], v[k], v[k + 1]], height))
+                .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
+                .map(|(a, b)| (a as u32, b as u32))
+        })
+        .collect()
+}
+
+/// Scan-converts `setups` into a visibility buffer of `width` samples per row over the frame
+/// rows `y0 .. y0 + height` (the nearest fragment per pixel).
 pub fn visibility_into(
     setups: &[TriangleSetup],
     width: u32,
-    height: u32,
+    (y0, height): (u32, u32),
     sample_offset: Vec2,
     buffer: &mut [VisSample],
     after_band: &(dyn Fn() + Sync),
 ) {
-    let bins = bin(setups, height);
+    let bins = bin(setups, y0, height);
     buffer.par_iter_mut().for_each(|v| *v = VisSample::EMPTY);
     scan_convert(
         setups,
         &bins,
         width,
+        y0,
         fixed_offset(sample_offset),
         buffer,
         |pixel: &mut VisSample, f: &Fragment| {
@@ -108,24 +149,46 @@ pub fn visibility_into(
     );
 }
 
-/// Buffers reused from one raster pass to the next.
+/// Buffers reused from one raster pass to the next, over a frame's rows (a tile, or the
+/// whole frame).
 pub struct RasterTarget {
     pub visibility: Vec<VisSample>,
     pub gbuffer: GBuffer,
 }
 
 impl RasterTarget {
+    /// Buffers for a whole frame of `width` × `height`.
     pub fn new(width: u32, height: u32) -> RasterTarget {
-        let n = (width * height) as usize;
-        RasterTarget {
-            visibility: vec![VisSample::EMPTY; n],
+        RasterTarget::for_rows(width, 0..height)
+    }
+
+    /// Buffers for the frame rows `rows`, `width` samples each.
+    pub fn for_rows(width: u32, rows: std::ops::Range<u32>) -> RasterTarget {
+        let mut target = RasterTarget {
+            visibility: Vec::new(),
             gbuffer: GBuffer {
                 width,
-                height,
-                samples: vec![gbuffer::GSample::SKY; n],
+                height: 0,
+                y0: 0,
+                samples: Vec::new(),
             },
-        }
+        };
+        target.set_rows(rows);
+        target
     }
+
+    /// Moves the buffers to the frame rows `rows` (same width), reusing their memory.
+    pub fn set_rows(&mut self, rows: std::ops::Range<u32>) {
+        let n = self.gbuffer.width as usize * rows.len();
+        self.visibility.resize(n, VisSample::EMPTY);
+        self.gbuffer.samples.resize(n, gbuffer::GSample::SKY);
+        self.gbuffer.y0 = rows.start;
+        self.gbuffer.height = rows.len() as u32;
+    }
+
+    /// The bytes these buffers take per sample.
+    pub const BYTES_PER_SAMPLE: usize =
+        std::mem::size_of::<VisSample>() + std::mem::size_of::<gbuffer::GSample>();
 }
 
 /// The whole raster stage for one sample offset: meshes, then the water plane.
@@ -150,11 +213,57 @@ pub fn render_gbuffer_into(
     target: &mut RasterTarget,
     after_band: &(dyn Fn() + Sync),
 ) {
+    target.set_rows(0..camera.height());
     let setups = setup_triangles(scene, camera, sample_offset);
-    visibility_into(
+    draw_setups(
+        scene,
+        camera,
+        sample_offset,
+        water,
         &setups,
+        target,
+        after_band,
+    );
+}
+
+/// The raster stage for one sample offset over the rows of `target` (a tile), drawing the
+/// triangles `triangles` of `scene` (the tile's, from [`triangle_rows`]): the same samples
+/// as [`render_gbuffer_into`] gives those rows.
+pub fn render_rows_into(
+    scene: &RasterScene,
+    camera: &PinholeCamera,
+    sample_offset: Vec2,
+    water: Option<&WaterPlane>,
+    triangles: &[u32],
+    target: &mut RasterTarget,
+    after_band: &(dyn Fn() + Sync),
+) {
+    let setups = setup_triangles_of(scene, camera, sample_offset, triangles);
+    draw_setups(
+        scene,
+        camera,
+        sample_offset,
+        water,
+        &setups,
+        target,
+        after_band,
+    );
+}
+
+fn draw_setups(
+    scene: &RasterScene,
+    camera: &PinholeCamera,
+    sample_offset: Vec2,
+    water: Option<&WaterPlane>,
+    setups: &[TriangleSetup],
+    target: &mut RasterTarget,
+    after_band: &(dyn Fn() + Sync),
+) {
+    let g = &target.gbuffer;
+    visibility_into(
+        setups,
         camera.width(),
-        camera.height(),
+        (g.y0, g.height),
         sample_offset,
         &mut target.visibility,
         after_band,

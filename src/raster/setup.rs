@@ -126,6 +126,26 @@ impl TriangleSetup {
         })
     }
 
+    /// The frame rows a triangle with these vertices can cover at *any* sample offset, or
+    /// `None` where it covers none (zero area, or wholly above or below the image): the
+    /// rows of [`TriangleSetup::new`] at the lowest and the highest offset, so that a frame
+    /// can sort its triangles into tiles of rows once for all its sample passes.
+    pub fn rows_at_any_offset(vertices: &[ClipVertex; 3], height: u32) -> Option<(i64, i64)> {
+        let snap = |v: f64| (v * FIXED_ONE as f64).round() as i64;
+        let (mut x, mut y) = ([0; 3], [0; 3]);
+        for (i, v) in vertices.iter().enumerate() {
+            x[i] = snap(v.clip.x / v.clip.z);
+            y[i] = snap(v.clip.y / v.clip.z);
+        }
+        if Edge::new((x[0], y[0]), (x[1], y[1])).at(x[2], y[2]) == 0 {
+            return None;
+        }
+        let first = (*y.iter().min()? - (FIXED_ONE - 1) + FIXED_ONE - 1).div_euclid(FIXED_ONE);
+        let last = y.iter().max()?.div_euclid(FIXED_ONE);
+        let (first, last) = (first.max(0), last.min(height as i64 - 1));
+        (first <= last).then_some((first, last))
+    }
+
     /// The edge opposite each vertex: edge i runs from vertex i+1 to vertex i+2, so its value
     /// divided by the area is vertex i's barycentric coordinate.
     pub fn edges(&self) -> [Edge; 3] {

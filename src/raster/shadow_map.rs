@@ -110,35 +110,30 @@ impl SunShadows {
         receivers: &[Vec3],
         resolution: usize,
     ) -> Option<SunShadows> {
-        if to_sun.z <= 0.0 || !casters.has_opaque() || receivers.is_empty() {
-            return None;
+        let mut census = ShadowReceivers::new(to_sun, casters)?;
+        for &p in receivers {
+            census.add(p);
         }
-        let frame = LightFrame::new(to_sun);
-        let caster_bounds = casters
-            .triangles
-            .iter()
-            .filter(|t| !t.water)
-            .flat_map(|t| t.vertices)
-            .map(|v| frame.across(casters.positions[v as usize].as_dvec3()))
-            .fold(Bounds::EMPTY, Bounds::with);
-        // Only receivers under the casters can be shadowed; far water beyond them would
-        // stretch the distance ranges for nothing.
-        let shadowable: Vec<(DVec2, f64)> = receivers
-            .iter()
-            .map(|p| (frame.across(p.as_dvec3()), p.length() as f64))
-            .filter(|(across, _)| caster_bounds.contains(*across))
-            .collect();
-        if shadowable.is_empty() {
-            return None;
-        }
-        let near_m = shadowable
-            .iter()
-            .map(|r| r.1)
+        SunShadows::from_receivers(casters, &census, resolution)
+    }
+
+    /// As [`SunShadows::build`], from the census of the receivers (gathered tile by tile).
+    pub fn from_receivers(
+        casters: &RasterScene,
+        receivers: &ShadowReceivers,
+        resolution: usize,
+    ) -> Option<SunShadows> {
+        let frame = receivers.frame;
+        let filled = || receivers.bins.iter().filter(|b| !b.bounds.is_empty());
+        let near_m = filled()
+            .map(|b| b.near_m)
             .fold(f64::INFINITY, f64::min)
             .max(0.1);
-        let far_m = shadowable
-            .iter()
-            .map(|r| r.1)
+        if !near_m.is_finite() {
+            return None;
+        }
+        let far_m = filled()
+            .map(|b| b.far_m)
             .fold(0.0, f64::max)
             .max(near_m * 1.0001);
         let mut shadows = SunShadows {
@@ -151,10 +146,18 @@ impl SunShadows {
         shadows.starts_sq = (1..CASCADES)
             .map(|k| (near_m * (k as f64 * shadows.log_step).exp()).powi(2))
             .collect();
+        // A census bin lies in the cascades from that of its nearest receiver to that of its
+        // farthest: its bounds join each (bins are 1/32 octave, so one that straddles a
+        // cascade's start widens the next cascade by a sliver, never leaves a receiver out).
         let mut bounds = [Bounds::EMPTY; CASCADES];
-        for &(across, distance) in &shadowable {
-            let k = shadows.cascade_index(distance);
-            bounds[k] = bounds[k].with(across);
+        for bin in filled() {
+            let (first, last) = (
+                shadows.cascade_index(bin.near_m),
+                shadows.cascade_index(bin.far_m),
+            );
+            for b in &mut bounds[first..=last] {
+                *b = b.join(&bin.bounds);
+            }
         }
         // Light-space triangles of the casters, once for every cascade.
         let triangles: Vec<[DVec3; 3]> = casters
@@ -280,12 +283,102 @@ impl Bounds {
         }
     }
 
+    fn join(&self, other: &Bounds) -> Bounds {
+        Bounds {
+            min: self.min.min(other.min),
+            max: self.max.max(other.max),
+        }
+    }
+
     fn is_empty(&self) -> bool {
         !(self.min.x <= self.max.x && self.min.y <= self.max.y)
     }
 
     fn contains(&self, p: DVec2) -> bool {
         p.x >= self.min.x && p.y >= self.min.y && p.x <= self.max.x && p.y <= self.max.y
+    }
+}
+
+/// Octaves of distance from the camera a receiver census spans, from [`CENSUS_NEAR_M`].
+const CENSUS_OCTAVES: usize = 28;
+/// Bins per octave of distance.
+const CENSUS_BINS_PER_OCTAVE: f64 = 32.0;
+/// The nearest distance the census resolves [m]; nearer receivers share its first bin.
+const CENSUS_NEAR_M: f64 = 1.0 / 16.0;
+
+/// The surface points a frame's shadow maps must cover, gathered tile by tile: per bin of
+/// distance from the camera (1/32 octave), the light-space bounds of the receivers that
+/// lie under a caster, and their nearest and farthest distance. The maps are fitted from
+/// this instead of from the points themselves, so a frame need not keep its receivers (a
+/// frame's worth of points), and since bounds and extremes do not depend on the order they
+/// are joined in, the maps are the same for any tiles and any thread count.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShadowReceivers {
+    frame: LightFrame,
+    caster_bounds: Bounds,
+    bins: Vec<ReceiverBin>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ReceiverBin {
+    near_m: f64,
+    far_m: f64,
+    bounds: Bounds,
+}
+
+impl ReceiverBin {
+    const EMPTY: ReceiverBin = ReceiverBin {
+        near_m: f64::INFINITY,
+        far_m: 0.0,
+        bounds: Bounds::EMPTY,
+    };
+}
+
+impl ShadowReceivers {
+    /// An empty census for the sun in direction `to_sun` and the opaque triangles of
+    /// `casters`; `None` when nothing can be shadowed (the sun below the horizon, no caster).
+    pub fn new(to_sun: DVec3, casters: &RasterScene) -> Option<ShadowReceivers> {
+        if to_sun.z <= 0.0 || !casters.has_opaque() {
+            return None;
+        }
+        let frame = LightFrame::new(to_sun);
+        let caster_bounds = casters
+            .triangles
+            .iter()
+            .filter(|t| !t.water)
+            .flat_map(|t| t.vertices)
+            .map(|v| frame.across(casters.positions[v as usize].as_dvec3()))
+            .fold(Bounds::EMPTY, Bounds::with);
+        Some(ShadowReceivers {
+            frame,
+            caster_bounds,
+            bins: vec![ReceiverBin::EMPTY; CENSUS_OCTAVES * CENSUS_BINS_PER_OCTAVE as usize],
+        })
+    }
+
+    /// Counts the receiver at `p` (render coordinates). Only receivers under the casters can
+    /// be shadowed; far water beyond them would stretch the distance ranges for nothing.
+    pub fn add(&mut self, p: Vec3) {
+        let across = self.frame.across(p.as_dvec3());
+        if !self.caster_bounds.contains(across) {
+            return;
+        }
+        let distance = p.length() as f64;
+        let bin = ((distance / CENSUS_NEAR_M).log2() * CENSUS_BINS_PER_OCTAVE).max(0.0) as usize;
+        let last = self.bins.len() - 1;
+        let bin = &mut self.bins[bin.min(last)];
+        bin.near_m = bin.near_m.min(distance);
+        bin.far_m = bin.far_m.max(distance);
+        bin.bounds = bin.bounds.with(across);
+    }
+
+    /// Joins `other`'s receivers (a census of the same sun and casters) into these.
+    pub fn merge(&mut self, other: &ShadowReceivers) {
+        for (a, b) in self.bins.iter_mut().zip(&other.bins) {
+            a.near_m = a.near_m.min(b.near_m);
+            a.far_m = a.far_m.max(b.far_m);
+            a.bounds = a.bounds.join(&b.bounds);
+        }
     }
 }
 

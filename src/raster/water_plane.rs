@@ -24,13 +24,15 @@ pub fn fill_water(
     water: &WaterPlane,
 ) {
     let width = gbuffer.width as usize;
+    let y0 = gbuffer.y0 as usize;
     let level_render = water.level_m - camera.position_site().z;
     let forward = camera.forward();
     gbuffer
         .samples
         .par_chunks_mut(width)
         .enumerate()
-        .for_each(|(y, row)| {
+        .for_each(|(row_index, row)| {
+            let y = y0 + row_index;
             for (x, sample) in row.iter_mut().enumerate() {
                 let pixel = DVec2::new(
                     x as f64 + sample_offset.x as f64,

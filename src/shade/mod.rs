@@ -273,11 +273,13 @@ pub fn shade_into_with(
     accumulator: &mut [[f32; 3]],
 ) {
     let width = gbuffer.width as usize;
+    let y0 = gbuffer.y0 as usize;
     accumulator
         .par_chunks_mut(width)
         .zip(gbuffer.samples.par_chunks(width))
         .enumerate()
-        .for_each(|(y, (out_row, samples))| {
+        .for_each(|(row_index, (out_row, samples))| {
+            let y = y0 + row_index;
             for (x, (out, g)) in out_row.iter_mut().zip(samples).enumerate() {
                 let view = g.position.as_dvec3().normalize_or_zero();
                 let radiance = match g.kind {

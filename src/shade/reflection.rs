@@ -36,7 +36,8 @@ const RAY_TOLERANCE_PX: f64 = 2.0;
 
 /// The mirrored view of one sample offset, shaded where a water sample looks it up.
 pub struct MirrorView<'a> {
-    /// The mirrored G-buffer (positions in mirrored render coordinates).
+    /// The mirrored G-buffer (positions in mirrored render coordinates), over the rows of
+    /// the tile being shaded and `reach_rows` more on each side (within the frame).
     pub gbuffer: &'a GBuffer,
     /// Which samples of `gbuffer` hold a mesh (all of them opaque: the mirrored scene has no
     /// water), asked before the G-buffer itself is read.
@@ -47,6 +48,11 @@ pub struct MirrorView<'a> {
     pub shadows: Option<&'a SunShadows>,
     /// The water level in render coordinates.
     pub level_render: f32,
+    /// How many rows from its own a water sample's lookup may land: further, it sees the
+    /// sky. The frame sets it from its waves' steepest slope, so that no lookup is cut by
+    /// it but the mirrored pass of a tile need not cover the whole frame (a bound the
+    /// frame chooses, not the tile: the image does not depend on the tiles).
+    pub reach_rows: u32,
 }
 
 impl MirrorView<'_> {
@@ -77,14 +83,14 @@ impl MirrorView<'_> {
         } else {
             FAR_M
         };
-        let first = self.nearest_sample(w + along * t0)?;
+        let first = self.nearest_sample(y, w + along * t0)?;
         if !self.drawn.is_drawn(first.0, first.1) {
             return None;
         }
         let hit = self.gbuffer.at(first.0, first.1);
         debug_assert_eq!(hit.kind, SurfaceKind::Opaque);
         // Refined with the distance of the geometry found.
-        let refined = self.nearest_sample(w + along * distance_to(hit));
+        let refined = self.nearest_sample(y, w + along * distance_to(hit));
         // The image holds one surface per pixel, not the scene: a pixel found this way can
         // hold a surface the reflected ray does not meet (one in front of or behind it, seen
         // past the ray's end). A hit counts only where its point lies on the ray, within
@@ -129,15 +135,24 @@ impl MirrorView<'_> {
     }
 
     /// The pixel whose sample point (pixel corner + the pass's sample offset) is nearest to
-    /// where the render-space point `p` projects, or `None` outside the image or behind the
-    /// camera.
-    fn nearest_sample(&self, p: DVec3) -> Option<(u32, u32)> {
+    /// where the render-space point `p` projects, or `None` outside the image, behind the
+    /// camera, or further than `reach_rows` from the looking sample's row `from_row`.
+    fn nearest_sample(&self, from_row: u32, p: DVec3) -> Option<(u32, u32)> {
         let (pixel, _) = self.camera.project(self.camera.position_site() + p)?;
         let at = (pixel - self.sample_offset.as_dvec2()).round();
         let inside = at.x >= 0.0
             && at.y >= 0.0
-            && at.x < self.gbuffer.width as f64
-            && at.y < self.gbuffer.height as f64;
-        inside.then_some((at.x as u32, at.y as u32))
+            && at.x < self.camera.width() as f64
+            && at.y < self.camera.height() as f64
+            && (at.y - f64::from(from_row)).abs() <= f64::from(self.reach_rows);
+        if !inside {
+            return None;
+        }
+        let (i, j) = (at.x as u32, at.y as u32);
+        debug_assert!(
+            self.gbuffer.rows().contains(&j),
+            "the frame's mirrored pass covers every lookup's reach"
+        );
+        self.gbuffer.rows().contains(&j).then_some((i, j))
     }
 }

@@ -23,6 +23,8 @@ struct RowSpan {
 /// Each row's span of water pixels, and their dense order (row by row).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct WaterSpans {
+    /// The frame row of `rows[0]`.
+    y0: u32,
     rows: Vec<RowSpan>,
     len: usize,
 }
@@ -64,7 +66,11 @@ impl WaterSpans {
                 span
             })
             .collect();
-        WaterSpans { rows, len }
+        WaterSpans {
+            y0: gbuffer.y0,
+            rows,
+            len,
+        }
     }
 
     /// The number of pixels in the spans (water or not).
@@ -79,7 +85,7 @@ impl WaterSpans {
     /// Pixel (`x`, `y`)'s place in the dense order, or `None` outside the spans.
     #[inline]
     pub fn index(&self, x: u32, y: u32) -> Option<usize> {
-        let row = self.rows.get(y as usize)?;
+        let row = self.rows.get(y.checked_sub(self.y0)? as usize)?;
         (row.first..row.end)
             .contains(&x)
             .then(|| row.start + (x - row.first) as usize)
@@ -98,7 +104,7 @@ impl WaterSpans {
                     std::mem::take(&mut rest).split_at_mut((row.end - row.first) as usize);
                 rest = tail;
                 SpanRow {
-                    y: y as u32,
+                    y: self.y0 + y as u32,
                     first_x: row.first,
                     values,
                 }
@@ -135,6 +141,7 @@ mod tests {
         GBuffer {
             width,
             height,
+            y0: 0,
             samples,
         }
     }

@@ -59,11 +59,13 @@ pub fn bump_water_normals(
     let camera_site = camera.position_site();
     let focal_px = camera.focal_px();
     let width = gbuffer.width as usize;
+    let y0 = gbuffer.y0 as usize;
     gbuffer
         .samples
         .par_chunks_mut(width)
         .enumerate()
-        .for_each(|(y, row)| {
+        .for_each(|(row_index, row)| {
+            let y = y0 + row_index;
             for (x, g) in row.iter_mut().enumerate() {
                 if g.kind != SurfaceKind::Water {
                     continue;
@@ -129,15 +131,19 @@ pub const CENSUS_STRIDE: usize = 4;
 /// near field's grid is planned from (`waves::near_field`). It reads every
 /// [`CENSUS_STRIDE`]-th sample of every such row, each standing for the stride² pixels
 /// around it: reading the whole G-buffer took as long as baking the grid. A box found
-/// this way may miss the region's outermost pixels; those sum their waves directly.
+/// this way may miss the region's outermost pixels; those sum their waves directly. The
+/// rows read are the frame's every stride-th, whatever rows `gbuffer` holds, so that the
+/// censuses of a frame's tiles merge into the whole frame's.
 pub fn footprint_census(gbuffer: &GBuffer, camera: &PinholeCamera) -> FootprintCensus {
     let camera_site = camera.position_site();
     let focal_px = camera.focal_px();
     let width = camera.width() as usize;
     let weight = (CENSUS_STRIDE * CENSUS_STRIDE) as u64;
+    let skip = (CENSUS_STRIDE - gbuffer.y0 as usize % CENSUS_STRIDE) % CENSUS_STRIDE;
     gbuffer
         .samples
         .par_chunks(width)
+        .skip(skip)
         .step_by(CENSUS_STRIDE)
         .fold(FootprintCensus::default, |mut census, row| {
             for g in row.iter().step_by(CENSUS_STRIDE) {
