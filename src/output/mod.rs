@@ -31,19 +31,7 @@ pub fn write_atomically(
         path: path.to_owned(),
         source,
     };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
-        _ => PathBuf::from("."),
-    };
-    let name = path.file_name().ok_or_else(|| OutputError::Encode {
-        path: path.to_owned(),
-        message: "the output path names no file".to_owned(),
-    })?;
-    let temporary = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    let temporary = temporary_beside(path)?;
     let result = (|| {
         let file = std::fs::File::create(&temporary).map_err(io)?;
         let mut writer = std::io::BufWriter::new(file);
@@ -59,4 +47,23 @@ pub fn write_atomically(
         let _ = std::fs::remove_file(&temporary);
     }
     result
+}
+
+/// The temporary name `path` is written under before the rename: hidden, in the same folder
+/// (a rename is atomic only within one file system) and tagged with the process id, so that
+/// two runs writing the same target do not share a temporary.
+pub(crate) fn temporary_beside(path: &Path) -> Result<PathBuf, OutputError> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
+        _ => PathBuf::from("."),
+    };
+    let name = path.file_name().ok_or_else(|| OutputError::Encode {
+        path: path.to_owned(),
+        message: "the output path names no file".to_owned(),
+    })?;
+    Ok(dir.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    )))
 }
