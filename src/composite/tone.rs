@@ -46,16 +46,10 @@ pub fn aces_filmic_inverse(y: f32) -> Option<f32> {
 
 /// Exposes, tone maps and sRGB-encodes an HDR image to 8 bits.
 pub fn to_display(image: &HdrImage, exposure_ev100: f64, tone_map: ToneMap) -> DisplayImage {
-    let scale = exposure_scale(exposure_ev100);
-    let rgb8 = image
-        .pixels
-        .par_iter()
-        .flat_map_iter(|p| p.map(|v| srgb::encode_u8(display_linear(v, scale, tone_map))))
-        .collect();
     DisplayImage {
         width: image.width,
         height: image.height,
-        rgb8,
+        rgb8: display_codes(&image.pixels, exposure_ev100, tone_map),
     }
 }
 
@@ -65,22 +59,41 @@ pub fn to_display_16bit(
     exposure_ev100: f64,
     tone_map: ToneMap,
 ) -> DisplayImage16 {
-    let scale = exposure_scale(exposure_ev100);
-    let rgb16 = image
-        .pixels
-        .par_iter()
-        .flat_map_iter(|p| {
-            p.map(|v| {
-                let encoded = srgb::encode(display_linear(v, scale, tone_map));
-                (encoded * 65535.0 + 0.5) as u16
-            })
-        })
-        .collect();
     DisplayImage16 {
         width: image.width,
         height: image.height,
-        rgb16,
+        rgb16: display_codes_16bit(&image.pixels, exposure_ev100, tone_map),
     }
+}
+
+/// The 8-bit codes of [`to_display`] for any run of pixels (a band of rows as a tiled
+/// renderer hands it to the PNG writer): RGB, three codes per pixel. Each code depends on its
+/// own pixel only, so a band gives exactly the codes the whole image gives there.
+pub fn display_codes(pixels: &[[f32; 3]], exposure_ev100: f64, tone_map: ToneMap) -> Vec<u8> {
+    let scale = exposure_scale(exposure_ev100);
+    pixels
+        .par_iter()
+        .flat_map_iter(|p| p.map(|v| srgb::encode_u8(display_linear(v, scale, tone_map))))
+        .collect()
+}
+
+/// As [`display_codes`], to 16 bits per channel.
+pub fn display_codes_16bit(
+    pixels: &[[f32; 3]],
+    exposure_ev100: f64,
+    tone_map: ToneMap,
+) -> Vec<u16> {
+    let scale = exposure_scale(exposure_ev100);
+    pixels
+        .par_iter()
+        .flat_map_iter(|p| p.map(|v| encode_u16(display_linear(v, scale, tone_map))))
+        .collect()
+}
+
+/// Nearest 16-bit code for a display-linear value.
+#[inline]
+fn encode_u16(linear: f32) -> u16 {
+    (srgb::encode(linear) * 65535.0 + 0.5) as u16
 }
 
 /// One channel: exposure, then the tone curve; display-linear, in [0, 1] after `srgb::encode`
@@ -129,6 +142,95 @@ mod tests {
         assert_eq!(aces_filmic_inverse(0.0), Some(0.0));
         assert_eq!(aces_filmic_inverse(1.0), None);
         assert_eq!(aces_filmic_inverse(-0.1), None);
+    }
+
+    /// An HDR image of `width`×`height` random radiances over the whole range a render gives
+    /// (black to beyond the sun's exposure), with the special values sprinkled in.
+    fn random_image(width: u32, height: u32, seed: u64) -> HdrImage {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(seed);
+        let special = [
+            0.0,
+            -0.0,
+            -1.0,
+            f32::INFINITY,
+            f32::NAN,
+            1e30,
+            f32::MIN_POSITIVE,
+        ];
+        let pixels = (0..width * height)
+            .map(|_| {
+                std::array::from_fn(|_| {
+                    if rng.random::<f32>() < 0.02 {
+                        special[rng.random_range(0..special.len())]
+                    } else {
+                        // Log-uniform over 12 decades of cd m⁻², around EV 14's saturation.
+                        10f32.powf(rng.random::<f32>() * 12.0 - 4.0)
+                    }
+                })
+            })
+            .collect();
+        HdrImage {
+            width,
+            height,
+            pixels,
+        }
+    }
+
+    #[test]
+    fn bands_of_rows_give_the_whole_images_codes() {
+        let (width, height) = (37, 29);
+        for (seed, tone_map) in [(1, ToneMap::Clip), (2, ToneMap::Filmic)] {
+            let image = random_image(width, height, seed);
+            let ev = 14.0;
+            let whole8 = to_display(&image, ev, tone_map).rgb8;
+            let whole16 = to_display_16bit(&image, ev, tone_map).rgb16;
+            // The codes worked out pixel by pixel, as the whole-image functions did before
+            // they went through the slice functions.
+            let scale = exposure_scale(ev);
+            let expected8: Vec<u8> = image
+                .pixels
+                .iter()
+                .flat_map(|p| p.map(|v| srgb::encode_u8(display_linear(v, scale, tone_map))))
+                .collect();
+            let expected16: Vec<u16> = image
+                .pixels
+                .iter()
+                .flat_map(|p| {
+                    p.map(|v| {
+                        (srgb::encode(display_linear(v, scale, tone_map)) * 65535.0 + 0.5) as u16
+                    })
+                })
+                .collect();
+            assert_eq!(whole8, expected8);
+            assert_eq!(whole16, expected16);
+            // Bands of 1, 4 and 16 rows (the last one short), and one pixel at a time.
+            for band in [1, 4, 16, height as usize] {
+                let rows = band * width as usize;
+                let banded8: Vec<u8> = image
+                    .pixels
+                    .chunks(rows)
+                    .flat_map(|b| display_codes(b, ev, tone_map))
+                    .collect();
+                let banded16: Vec<u16> = image
+                    .pixels
+                    .chunks(rows)
+                    .flat_map(|b| display_codes_16bit(b, ev, tone_map))
+                    .collect();
+                assert_eq!(banded8, whole8, "{tone_map:?}, bands of {band}");
+                assert_eq!(banded16, whole16, "{tone_map:?}, bands of {band}");
+            }
+            let single: Vec<u16> = image
+                .pixels
+                .iter()
+                .flat_map(|p| display_codes_16bit(std::slice::from_ref(p), ev, tone_map))
+                .collect();
+            assert_eq!(single, whole16);
+            // The image exercises the whole code range, not a corner of it.
+            assert!(whole8.contains(&0) && whole8.contains(&255));
+            assert!(whole8.iter().filter(|&&c| c > 0 && c < 255).count() > whole8.len() / 4);
+        }
+        assert!(display_codes(&[], 14.0, ToneMap::Clip).is_empty());
     }
 
     #[test]
