@@ -11,8 +11,22 @@
 //! flushed before the end (a zlib flush would put a block boundary where the caller's band
 //! ended).
 //!
-//! Settings, chosen by measurement (docs in the commit that set them): the fdeflate
-//! compressor (png's `Fast`) with the adaptive filter, as `image`'s encoder used before.
+//! Settings: the fdeflate compressor (png's `Fast`, as `image`'s encoder used before) with the
+//! Paeth filter on every row. Measured on 1920×1080 frames, release build, least wall time of
+//! 11 writes to tmpfs (`encoder_settings_compared` below):
+//!
+//! | frame | before (`image`, adaptive) | rows, adaptive | rows, Paeth | rows, zlib 6 |
+//! |---|---|---|---|---|
+//! | lake render, 8-bit | 7.2 ms, 381.9 kB | 8.2 ms, 381.7 kB | 5.9 ms, 385.0 kB | 93 ms, 293.7 kB |
+//! | Kodak 16 scaled up, 8-bit | 21.3 ms, 2.393 MB | 23.0 ms, 2.392 MB | 19.9 ms, 2.393 MB | 769 ms, 2.054 MB |
+//! | gradient + noise, 8-bit | 16.5 ms, 3.817 MB | 19.4 ms, 3.817 MB | 17.5 ms, 4.029 MB | 267 ms, 3.715 MB |
+//! | lake render, 16-bit | 49.8 ms, 4.852 MB | 33.7 ms, 4.859 MB | 29.9 ms, 4.868 MB | 635 ms, 1.864 MB |
+//!
+//! On the real frames Paeth alone comes within 1 % of the size of the adaptive filter, which
+//! tries all five filters on every row; Up alone costs up to 2.8× in size (the lake), Sub up
+//! to 9 %. zlib shrinks 16-bit files most, but at 20× the time. fdeflate in a stream has no fallback
+//! to stored blocks: its fixed code spends up to 12 bits on a byte, so pure noise would come
+//! out about 1.4× its raw samples; a rendered frame or a photo is far from that.
 
 use super::{OutputError, temporary_beside};
 use crate::composite::{DisplayImage, DisplayImage16};
@@ -25,9 +39,9 @@ use std::sync::{Arc, Mutex};
 /// memory; png's default of 4 KiB spends 0.3 % on framing, 256 KiB spends 0.005 %.
 const CHUNK_BYTES: usize = 256 * 1024;
 
-/// The compressor and the row filter; see the module doc for why these.
+/// The compressor and the row filter; the module doc gives the measurements behind them.
 const COMPRESSION: png::DeflateCompression = png::DeflateCompression::FdeflateUltraFast;
-const FILTER: png::Filter = png::Filter::Adaptive;
+const FILTER: png::Filter = png::Filter::Paeth;
 
 /// Writes an 8-bit RGB PNG of a whole image.
 pub fn write_png(path: &Path, image: &DisplayImage) -> Result<(), OutputError> {
@@ -196,7 +210,7 @@ impl PngRowWriter {
             )));
         }
         let row_samples = self.width as usize * 3;
-        if len % row_samples != 0 {
+        if !len.is_multiple_of(row_samples) {
             return Err(self.encode(format!(
                 "{len} samples are not whole rows of {row_samples} ({} pixels × RGB)",
                 self.width
@@ -701,5 +715,175 @@ mod tests {
         write_png(&target, &good).unwrap();
         let back = image::open(&target).unwrap().to_rgb8();
         assert_eq!(back.as_raw(), &good.rgb8);
+    }
+
+    /// Peak memory of a 16384×16384 8-bit poster written row by row from a generator, for
+    /// `/usr/bin/time -f %M`: the image is 768 MiB of samples, so anything that kept it would
+    /// show at once. Measured (release): 5.7 MB peak RSS, against 5.4 MB for the same binary
+    /// running one small test; the file is 436 MB.
+    #[test]
+    #[ignore = "a measurement: writes a 16384² PNG to the temp folder"]
+    fn a_poster_is_written_in_bounded_memory() {
+        let dir = temp_dir("poster");
+        let target = dir.join("poster.png");
+        let side = 16384u32;
+        let mut writer = PngRowWriter::create(&target, side, side, 8).unwrap();
+        let mut row = vec![0u8; side as usize * 3];
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(11);
+        for y in 0..side {
+            for (x, rgb) in row.chunks_exact_mut(3).enumerate() {
+                let noise = rng.random::<u32>();
+                rgb[0] = ((x as u32 + y) / 128) as u8 ^ (noise & 7) as u8;
+                rgb[1] = (y / 64) as u8 ^ ((noise >> 3) & 7) as u8;
+                rgb[2] = (x / 64) as u8 ^ ((noise >> 6) & 7) as u8;
+            }
+            writer.write_rows(&row).unwrap();
+        }
+        writer.finish().unwrap();
+        assert_eq!(image::image_dimensions(&target).unwrap(), (side, side));
+        eprintln!(
+            "poster: {} bytes",
+            std::fs::metadata(&target).unwrap().len()
+        );
+    }
+
+    /// Encoding time and size of 1920×1080 frames: `image`'s encoder as write_png used it
+    /// (whole image, fdeflate, adaptive filter) against the row writer under several
+    /// settings. Frames: a gradient with noise, and the PNGs named in
+    /// `AQUATINT_PNG_SAMPLES` (colon-separated; smaller ones are scaled up to 1080p). Prints
+    /// the best of 11 writes of each (the least disturbed by other work on the machine);
+    /// asserts only that every file decodes to the frame.
+    #[test]
+    #[ignore = "a measurement: prints times, run it in a release build"]
+    fn encoder_settings_compared() {
+        use png::DeflateCompression::{FdeflateUltraFast, Level, NoCompression};
+        let dir = temp_dir("settings");
+        let (width, height) = (1920, 1080);
+        let mut frames = vec![(
+            "gradient+noise 8-bit".to_owned(),
+            image::DynamicImage::ImageRgb8(
+                image::RgbImage::from_raw(width, height, picture8(width, height, 12)).unwrap(),
+            ),
+        )];
+        for path in std::env::var("AQUATINT_PNG_SAMPLES")
+            .unwrap_or_default()
+            .split(':')
+            .filter(|p| !p.is_empty())
+        {
+            let mut frame = image::open(path).unwrap();
+            if (frame.width(), frame.height()) != (width, height) {
+                frame = frame.resize_exact(width, height, image::imageops::FilterType::CatmullRom);
+            }
+            frames.push((path.to_owned(), frame));
+        }
+        let settings = [
+            (
+                "rows: fdeflate, adaptive",
+                FdeflateUltraFast,
+                png::Filter::Adaptive,
+            ),
+            ("rows: fdeflate, up", FdeflateUltraFast, png::Filter::Up),
+            (
+                "rows: fdeflate, paeth",
+                FdeflateUltraFast,
+                png::Filter::Paeth,
+            ),
+            ("rows: fdeflate, sub", FdeflateUltraFast, png::Filter::Sub),
+            ("rows: zlib 1, adaptive", Level(1), png::Filter::Adaptive),
+            ("rows: zlib 6, adaptive", Level(6), png::Filter::Adaptive),
+            ("rows: stored", NoCompression, png::Filter::NoFilter),
+        ];
+        let path = dir.join("frame.png");
+        for (name, frame) in &frames {
+            let bits = if frame.color().bytes_per_pixel() > 3 {
+                16
+            } else {
+                8
+            };
+            let (rgb8, rgb16) = (frame.to_rgb8(), frame.to_rgb16());
+            // (CPU, wall) in ms, each the least of 11 writes.
+            let best_of_11 = |write: &dyn Fn()| {
+                (0..11)
+                    .map(|_| {
+                        let (cpu, wall) = (thread_cpu_ms(), std::time::Instant::now());
+                        write();
+                        let wall = wall.elapsed().as_secs_f64() * 1e3;
+                        (
+                            thread_cpu_ms().zip(cpu).map_or(f64::NAN, |(b, a)| b - a),
+                            wall,
+                        )
+                    })
+                    .fold((f64::INFINITY, f64::INFINITY), |(c, w), (cpu, wall)| {
+                        (c.min(cpu), w.min(wall))
+                    })
+            };
+            let check = || {
+                let back = image::open(&path).unwrap();
+                if bits == 8 {
+                    assert_eq!(back.to_rgb8().as_raw(), rgb8.as_raw(), "{name}");
+                } else {
+                    assert_eq!(back.to_rgb16().as_raw(), rgb16.as_raw(), "{name}");
+                }
+                std::fs::metadata(&path).unwrap().len()
+            };
+            eprintln!("{name} ({bits}-bit):");
+            let ms = best_of_11(&|| {
+                super::super::write_atomically(&path, |w| {
+                    let encoder = image::codecs::png::PngEncoder::new(w);
+                    if bits == 8 {
+                        encoder.write_image(
+                            rgb8.as_raw(),
+                            width,
+                            height,
+                            image::ExtendedColorType::Rgb8,
+                        )
+                    } else {
+                        let ne: Vec<u8> = rgb16.iter().flat_map(|v| v.to_ne_bytes()).collect();
+                        encoder.write_image(&ne, width, height, image::ExtendedColorType::Rgb16)
+                    }
+                    .map_err(|e| e.to_string())
+                })
+                .unwrap()
+            });
+            eprintln!(
+                "  {:<28} {:7.1} ms CPU {:7.1} ms wall {:>10} bytes",
+                "image's PngEncoder (before)",
+                ms.0,
+                ms.1,
+                check()
+            );
+            for (setting, compression, filter) in settings {
+                let ms = best_of_11(&|| {
+                    let mut writer =
+                        PngRowWriter::create_with(&path, width, height, bits, compression, filter)
+                            .unwrap();
+                    // Bands of 16 rows, as a tiled renderer would hand them over.
+                    if bits == 8 {
+                        for band in rgb8.as_raw().chunks(16 * width as usize * 3) {
+                            writer.write_rows(band).unwrap();
+                        }
+                    } else {
+                        for band in rgb16.as_raw().chunks(16 * width as usize * 3) {
+                            writer.write_rows16(band).unwrap();
+                        }
+                    }
+                    writer.finish().unwrap();
+                });
+                eprintln!(
+                    "  {setting:<28} {:7.1} ms CPU {:7.1} ms wall {:>10} bytes",
+                    ms.0,
+                    ms.1,
+                    check()
+                );
+            }
+        }
+    }
+
+    /// CPU time of the calling thread, from Linux's schedstat (the machine's other work does
+    /// not count in it, as it does in wall time); `None` elsewhere.
+    fn thread_cpu_ms() -> Option<f64> {
+        let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+        let ns: f64 = stat.split_whitespace().next()?.parse().ok()?;
+        Some(ns / 1e6)
     }
 }
