@@ -1,8 +1,8 @@
 //! sRGB PNG output, 8 or 16 bits per channel, written row by row.
 //!
 //! [`PngRowWriter`] takes the image in bands of rows, top to bottom, so that a poster of
-//! 30000×20000 pixels never has to exist in memory: it holds three rows (the filter needs the
-//! row above), one IDAT chunk and the compressor's state. [`write_png`] and [`write_png16`]
+//! 30000×20000 pixels never has to exist in memory: it holds four rows at most (the filter
+//! needs the row above), one IDAT chunk and the compressor's state. [`write_png`] and [`write_png16`]
 //! hand a whole image to it in one call.
 //!
 //! The file's bytes depend on the pixels only, not on how the rows were grouped into calls:
@@ -38,6 +38,9 @@ use std::sync::{Arc, Mutex};
 /// Bytes per IDAT chunk. Each chunk costs 12 bytes of framing and one buffer of this size in
 /// memory; png's default of 4 KiB spends 0.3 % on framing, 256 KiB spends 0.005 %.
 const CHUNK_BYTES: usize = 256 * 1024;
+
+/// The PNG specification's limit on width and height (2³¹ − 1).
+const PNG_MAX_SIDE: u32 = i32::MAX as u32;
 
 /// The compressor and the row filter; the module doc gives the measurements behind them.
 const COMPRESSION: png::DeflateCompression = png::DeflateCompression::FdeflateUltraFast;
@@ -104,10 +107,15 @@ impl PngRowWriter {
             16 => png::BitDepth::Sixteen,
             _ => return Err(encode(format!("{bits} bits per channel: must be 8 or 16"))),
         };
-        // Checked here, before a file exists, rather than left to the encoder's header.
+        // Checked here, before a file exists; png's encoder leaves the upper limit to readers.
         if width == 0 || height == 0 {
             return Err(encode(format!(
                 "a {width}×{height} image: PNG needs at least one pixel"
+            )));
+        }
+        if width > PNG_MAX_SIDE || height > PNG_MAX_SIDE {
+            return Err(encode(format!(
+                "a {width}×{height} image: PNG allows at most {PNG_MAX_SIDE} pixels a side"
             )));
         }
         let row_len = row_len(width, bits)
@@ -627,6 +635,7 @@ mod tests {
         assert!(PngRowWriter::create(&target, 5, 4, 12).is_err());
         assert!(PngRowWriter::create(&target, 0, 4, 8).is_err());
         assert!(PngRowWriter::create(&target, 5, 0, 16).is_err());
+        assert!(PngRowWriter::create(&target, 1 << 31, 1, 8).is_err());
         assert!(listing(&dir).is_empty(), "refused before a file is made");
     }
 
@@ -645,6 +654,27 @@ mod tests {
         assert!(e.to_string().contains("out.png"), "names the file: {e}");
         assert_eq!(listing(&dir), ["out.png"]);
         assert_eq!(std::fs::read(&target).unwrap(), b"earlier");
+    }
+
+    /// A renderer may hand the writer to the thread that finishes the last band: the shared
+    /// file is an `Arc<Mutex<…>>` rather than an `Rc<RefCell<…>>` for this.
+    #[test]
+    fn the_writer_can_move_between_threads() {
+        fn is_send<T: Send>() {}
+        is_send::<PngRowWriter>();
+        let dir = temp_dir("threads");
+        let target = dir.join("out.png");
+        let (width, height) = (9, 6);
+        let samples = picture8(width, height, 13);
+        let mut writer = PngRowWriter::create(&target, width, height, 8).unwrap();
+        writer.write_rows(&samples[..27 * 3]).unwrap();
+        std::thread::scope(|scope| {
+            scope.spawn(|| {
+                writer.write_rows(&samples[27 * 3..]).unwrap();
+                writer.finish().unwrap();
+            });
+        });
+        assert_eq!(image::open(&target).unwrap().to_rgb8().as_raw(), &samples);
     }
 
     #[test]
