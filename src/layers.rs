@@ -146,7 +146,7 @@ pub fn render_layers(
     settings: &RenderSettings,
     progress: &(dyn Fn() + Sync),
 ) -> LayeredRender {
-    render_layers_tiled(prepared, settings, Tiling::default(), progress)
+    render_layers_tiled(prepared, settings, prepared.tiling, progress)
 }
 
 /// As [`render_layers`], with the frame cut into tiles as `tiling` says (the layers do not

@@ -92,6 +92,13 @@ pub struct MontageInputs {
 /// Bytes per pixel of the photo's linear-light copy the montage keeps.
 const LINEAR_BYTES_PER_PIXEL: u64 = 12;
 
+/// Bytes per pixel of the photo a montage keeps besides the photo: the whole frame's
+/// layers (the film's sums and channels, 68 B, then the layers made of them, 76 B), a
+/// differential montage's second render, and the composite with its display codes. Not
+/// measured apart; the whole-frame figure the renderer had before it rendered tiles (212 B
+/// measured, 256 charged) covers it.
+pub const BYTES_PER_PIXEL: u64 = 256;
+
 /// Reads the photo and its masks, and checks the scene's `[output]` size against the photo.
 /// The photo's size is checked against what the renderer can draw from its header, before
 /// a pixel is decoded: a montage is rendered at the photo's size.
@@ -114,7 +121,7 @@ pub fn load_montage_inputs(
                     spec.path.display()
                 )
             },
-            u64::from(width) * u64::from(height) * crate::render::FRAME_BYTES_PER_PIXEL,
+            u64::from(width) * u64::from(height) * BYTES_PER_PIXEL,
         )
         .map_err(MontageError::Budget)?;
     for (key, given, actual) in [

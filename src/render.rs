@@ -55,6 +55,30 @@ impl RenderSettings {
     }
 }
 
+/// How a render is made, beside what it shows (the CLI's flags): fixed when the scene is
+/// prepared, never changed after.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Whether a frame may bake its near field's long waves into a height grid
+    /// (`waves::near_field`; `render --wave-grid`).
+    pub near_field_grid: bool,
+    /// Whether wavy water reflects the sky through the glint lobe (`render
+    /// --sky-reflection`).
+    pub sky_through_lobe: bool,
+    /// How frames are cut into tiles (`render --tile-rows`); the image does not depend on it.
+    pub tiling: frame::Tiling,
+}
+
+impl Default for RenderOptions {
+    fn default() -> RenderOptions {
+        RenderOptions {
+            near_field_grid: true,
+            sky_through_lobe: true,
+            tiling: frame::Tiling::default(),
+        }
+    }
+}
+
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
     #[error(transparent)]
@@ -160,6 +184,11 @@ pub struct PreparedScene {
     /// The triangles (indices into `geometry.triangles`) of the meshes with role
     /// "proposed": the new construction a montage draws over the photo.
     pub proposed_triangles: Vec<std::ops::Range<u32>>,
+    /// How its frames are cut into tiles.
+    pub tiling: frame::Tiling,
+    /// The bytes charged to the run's budget for a frame's working memory
+    /// ([`frame::working_bytes`]).
+    pub frame_bytes: u64,
     pub load_time: Duration,
 }
 
@@ -182,29 +211,24 @@ impl PreparedScene {
     }
 }
 
-/// Bytes the renderer keeps per pixel of the frame it draws (G-buffer, visibility buffer,
-/// mirrored pass, accumulation, wave jets, the encoded output): measured as the slope of peak
-/// memory over frame size on `scenes/lake.toml` (212 B per pixel between 960×540 and
-/// 2880×1620, `/usr/bin/time -f %M`), rounded up for scenes with more layers.
-pub const FRAME_BYTES_PER_PIXEL: u64 = 256;
-
-/// The bytes [`prepare_with_budget`] charges for the frame drawn through `camera` (the
-/// undistorted cover for a lens with distortion).
-pub fn frame_bytes(camera: &crate::camera::PinholeCamera) -> u64 {
-    u64::from(camera.width()) * u64::from(camera.height()) * FRAME_BYTES_PER_PIXEL
-}
-
 /// Loads and places every mesh, builds the bathymetry and the waves, and sets up camera and
 /// lighting, under the machine's default memory budget.
 pub fn prepare(scene: &Scene, settings: &RenderSettings) -> Result<PreparedScene, RenderError> {
-    prepare_with_budget(scene, settings, &MemoryBudget::for_machine())
+    prepare_with_budget(
+        scene,
+        settings,
+        &RenderOptions::default(),
+        &MemoryBudget::for_machine(),
+    )
 }
 
-/// [`prepare`], charging the frame's buffers and every input to `budget` before they are
-/// allocated: a frame or an input too large for it is refused, not attempted.
+/// [`prepare`] with `options`, charging every input and a frame's working memory to
+/// `budget` before they are allocated: a frame or an input too large for it is refused, not
+/// attempted.
 pub fn prepare_with_budget(
     scene: &Scene,
     settings: &RenderSettings,
+    options: &RenderOptions,
     budget: &MemoryBudget,
 ) -> Result<PreparedScene, RenderError> {
     let start = Instant::now();
@@ -221,19 +245,6 @@ pub fn prepare_with_budget(
     let camera = photo_camera
         .undistorted_cover(lens_warp::MARGIN_PX)
         .map_err(camera_error)?;
-    budget
-        .charge(
-            || {
-                format!(
-                    "{}: rendering a {} × {} frame",
-                    scene.source.display(),
-                    settings.width,
-                    settings.height
-                )
-            },
-            frame_bytes(&camera),
-        )
-        .map_err(RenderError::Budget)?;
     let mut models: Vec<Model> = Vec::with_capacity(scene.meshes.len());
     let mut warnings = Vec::new();
     if let crate::scene::CameraSpec::Calibrated(p) = &scene.camera
@@ -360,7 +371,7 @@ pub fn prepare_with_budget(
     if !geometry.has_opaque() {
         lighting.add_note("no mesh: no shadow maps".to_owned());
     }
-    Ok(PreparedScene {
+    let mut prepared = PreparedScene {
         camera,
         photo_camera,
         geometry,
@@ -377,8 +388,8 @@ pub fn prepare_with_budget(
         wind_bank: FilterBank::new(&waves[scene.waves.len()..]),
         bottom_albedo_map,
         explicit_wave_count: scene.waves.len(),
-        near_field_grid: true,
-        sky_through_lobe: true,
+        near_field_grid: options.near_field_grid,
+        sky_through_lobe: options.sky_through_lobe,
         wave_census: None,
         waves,
         wave_depth_m,
@@ -392,8 +403,27 @@ pub fn prepare_with_budget(
             .map(|m| m.referenced_files.clone())
             .collect(),
         proposed_triangles,
-        load_time: start.elapsed(),
-    })
+        tiling: options.tiling,
+        frame_bytes: 0,
+        load_time: Duration::ZERO,
+    };
+    // A frame's buffers are those of the tiles in flight, not of the image.
+    prepared.frame_bytes = frame::working_bytes(&prepared, rayon::current_num_threads());
+    budget
+        .charge(
+            || {
+                format!(
+                    "{}: rendering a {} × {} frame",
+                    scene.source.display(),
+                    settings.width,
+                    settings.height
+                )
+            },
+            prepared.frame_bytes,
+        )
+        .map_err(RenderError::Budget)?;
+    prepared.load_time = start.elapsed();
+    Ok(prepared)
 }
 
 /// The triangle index ranges that `RasterScene::from_models` gives the scene's proposed
@@ -612,7 +642,7 @@ pub fn render(
     settings: &RenderSettings,
     progress: &(dyn Fn() + Sync),
 ) -> HdrImage {
-    render_tiled(prepared, settings, frame::Tiling::default(), progress)
+    render_tiled(prepared, settings, prepared.tiling, progress)
 }
 
 /// As [`render`], with the frame cut into tiles as `tiling` says (the image does not depend

@@ -193,3 +193,36 @@ fn the_mirrors_reach_cuts_no_reflection() {
         }
     }
 }
+
+/// The files `aquatint render` writes — the streamed PNG (each tile encoded as soon as it is
+/// done) and the EXR with its channels — are byte-identical for any `--tile-rows` and
+/// `--threads`.
+#[test]
+fn the_written_files_do_not_depend_on_tiles_or_threads() {
+    let dir = std::env::temp_dir().join(format!("aquatint-tiles-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/lake-wind.toml");
+    for extension in ["png", "exr"] {
+        let mut files = Vec::new();
+        for (rows, threads) in [("16", "1"), ("64", "2"), ("100000", "8"), ("48", "3")] {
+            let out = dir.join(format!("lake-{rows}-{threads}.{extension}"));
+            let result = std::process::Command::new(env!("CARGO_BIN_EXE_aquatint"))
+                .args(["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap()])
+                .args(["--width", "190", "--height", "101", "--samples", "2", "--quiet"])
+                .args(["--tile-rows", rows, "--threads", threads])
+                .output()
+                .unwrap();
+            assert!(
+                result.status.success(),
+                "{}",
+                String::from_utf8_lossy(&result.stderr)
+            );
+            files.push(std::fs::read(&out).unwrap());
+        }
+        assert!(
+            files.windows(2).all(|w| w[0] == w[1]),
+            "{extension}: the bytes differ between tilings"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -34,13 +34,10 @@ pub enum CameraError {
     DegenerateUp,
     #[error("fov_y_deg = {0} must lie in (0, 179]")]
     FieldOfView(f64),
-    #[error("image size {0}×{1} must be at least 1×1 and at most 16384×16384")]
-    ImageSize(u32, u32),
     #[error(
-        "image size {0}×{1} has more than 8192 × 8192 = {MAX_IMAGE_PIXELS} pixels, the most one \
-         frame may have while the renderer keeps whole-frame buffers (about 210 bytes per pixel)"
+        "image size {0}×{1} must be at least 1×1 and at most {MAX_IMAGE_SIDE}×{MAX_IMAGE_SIDE}"
     )]
-    TooManyPixels(u32, u32),
+    ImageSize(u32, u32),
     #[error("focal_px = {0} must be a positive finite number of pixels")]
     FocalLength(f64),
     #[error("principal_point_px = ({0}, {1}) must be finite")]
@@ -69,10 +66,12 @@ pub enum CameraError {
     CoverTooLarge(u32, u32),
 }
 
-/// Largest image side the rasterizer's fixed-point range is sized for.
-pub const MAX_IMAGE_SIDE: u32 = 16_384;
-/// Largest image area: 8192² pixels, about 7 GB of raster buffers.
-pub const MAX_IMAGE_PIXELS: u64 = 8192 * 8192;
+/// Largest image side: 32768 pixels, for a 30000-pixel print. The rasterizer's fixed point
+/// holds it with room to spare: a vertex in the guard band (one image either side) is
+/// 3 · 2¹⁵ · 2⁸ < 2²⁵ fixed-point units, so the edge functions' products stay below 2⁵¹
+/// in i64. How many pixels a frame may have is the memory budget's to say (the frame is
+/// rendered in tiles; `render::frame::working_bytes`).
+pub const MAX_IMAGE_SIDE: u32 = 32_768;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PinholeCamera {
@@ -86,14 +85,10 @@ pub struct PinholeCamera {
     height: u32,
 }
 
-/// Whether the renderer can draw an image of this size: each side in [1, MAX_IMAGE_SIDE]
-/// and at most MAX_IMAGE_PIXELS pixels.
+/// Whether the renderer can draw an image of this size: each side in [1, MAX_IMAGE_SIDE].
 pub fn check_size(width: u32, height: u32) -> Result<(), CameraError> {
     if width == 0 || height == 0 || width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
         return Err(CameraError::ImageSize(width, height));
-    }
-    if width as u64 * height as u64 > MAX_IMAGE_PIXELS {
-        return Err(CameraError::TooManyPixels(width, height));
     }
     Ok(())
 }
@@ -512,9 +507,11 @@ mod tests {
         );
         assert!(PinholeCamera::look_at(p, DVec3::X, DVec3::Z, 0.0, 10, 10).is_err());
         assert!(PinholeCamera::look_at(p, DVec3::X, DVec3::Z, 50.0, 0, 10).is_err());
+        // A 30000-pixel print is a camera; a side past the fixed point's range is not.
+        assert!(PinholeCamera::look_at(p, DVec3::X, DVec3::Z, 50.0, 30000, 20000).is_ok());
         assert_eq!(
-            PinholeCamera::look_at(p, DVec3::X, DVec3::Z, 50.0, 16384, 16384),
-            Err(CameraError::TooManyPixels(16384, 16384))
+            PinholeCamera::look_at(p, DVec3::X, DVec3::Z, 50.0, 40000, 10),
+            Err(CameraError::ImageSize(40000, 10))
         );
     }
 }

@@ -6,7 +6,10 @@ use super::render_outputs::{
 use aquatint::montage::without_proposed;
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
-use aquatint::render::{PreparedScene, RenderSettings, prepare_with_budget, water_census};
+use aquatint::render::frame::Tiling;
+use aquatint::render::{
+    PreparedScene, RenderOptions, RenderSettings, prepare_with_budget, water_census,
+};
 use aquatint::scene::{WaterMode, load_scene_with_budget};
 use aquatint::waves::near_field::{COST_MODEL, NearFieldPlan};
 use clap::Args;
@@ -83,6 +86,11 @@ pub struct RenderArgs {
     /// docs/waves.md §6).
     #[arg(long, value_enum, value_name = "MODE", default_value = "lobe")]
     sky_reflection: SkyReflection,
+    /// Rows per tile of the frame (rounded up to a multiple of 16; default: about 128 k
+    /// pixels a tile). The frame is rendered tile by tile, so memory grows with the tile, not
+    /// the image; the image does not depend on it.
+    #[arg(long, value_name = "ROWS")]
+    tile_rows: Option<u32>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -191,30 +199,39 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     }
     let pool = pool.build()?;
 
-    let mut prepared = pool.install(|| prepare_with_budget(&scene, &settings, &budget))?;
-    prepared.near_field_grid = args.wave_grid == WaveGrid::Auto;
-    prepared.sky_through_lobe = args.sky_reflection == SkyReflection::Lobe;
+    if let Some(rows) = args.tile_rows {
+        anyhow::ensure!(rows >= 1, "--tile-rows {rows}: must be at least 1");
+    }
+    let options = RenderOptions {
+        near_field_grid: args.wave_grid == WaveGrid::Auto,
+        sky_through_lobe: args.sky_reflection == SkyReflection::Lobe,
+        tiling: Tiling {
+            tile_rows: args.tile_rows,
+            ..Tiling::default()
+        },
+    };
+    let mut prepared =
+        pool.install(|| prepare_with_budget(&scene, &settings, &options, &budget))?;
     // Differential water needs the site as it is: the same scene without the proposed meshes.
     let mut baseline = match scene.photo.as_ref().map(|p| p.water_mode) {
         Some(WaterMode::Differential) => {
-            let site = pool
-                .install(|| prepare_with_budget(&without_proposed(&scene), &settings, &budget))?;
+            let site = pool.install(|| {
+                prepare_with_budget(&without_proposed(&scene), &settings, &options, &budget)
+            })?;
             // The two renders run one after the other and share one set of frame buffers'
             // worth of memory: the site's frame is not charged twice.
-            budget.release_charge(aquatint::render::frame_bytes(&site.camera));
+            budget.release_charge(site.frame_bytes);
             Some(site)
         }
         _ => None,
     };
     // Both renders of differential water bake the same near-field grid: the site's.
-    if let Some(site) = &mut baseline {
-        site.near_field_grid = prepared.near_field_grid;
-        site.sky_through_lobe = prepared.sky_through_lobe;
-        if site.near_field_grid {
-            let census = pool.install(|| water_census(site, &settings));
-            site.wave_census = Some(census.clone());
-            prepared.wave_census = Some(census);
-        }
+    if let Some(site) = &mut baseline
+        && site.near_field_grid
+    {
+        let census = pool.install(|| water_census(site, &settings));
+        site.wave_census = Some(census.clone());
+        prepared.wave_census = Some(census);
     }
     if !args.quiet {
         for warning in photo.iter().flat_map(|p| &p.warnings) {
@@ -411,7 +428,8 @@ pub fn frame_path(output: &std::path::Path, n: u32) -> std::path::PathBuf {
 fn check_side(flag: &str, v: u32) -> anyhow::Result<u32> {
     anyhow::ensure!(
         (1..=aquatint::camera::MAX_IMAGE_SIDE).contains(&v),
-        "{flag} {v}: must lie in [1, 16384]"
+        "{flag} {v}: must lie in [1, {}]",
+        aquatint::camera::MAX_IMAGE_SIDE
     );
     Ok(v)
 }

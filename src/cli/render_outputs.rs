@@ -8,9 +8,11 @@ use aquatint::montage::{MontageInputs, load_montage_inputs, make_montage};
 use aquatint::output::before_after::{BeforeAfter, write_before_after};
 use aquatint::output::exr::write_exr_with_channels;
 use aquatint::output::png::{write_png, write_png16};
+use aquatint::output::png_film::PngFilm;
 use aquatint::output::sidecar::{
     Program, Sidecar, hash_file, sidecar_path, utc_timestamp, write_sidecar,
 };
+use aquatint::render::frame::{render_frame, setup_frame};
 use aquatint::render::{PreparedScene, RenderSettings, render};
 use aquatint::scene::Scene;
 use serde_json::json;
@@ -137,6 +139,20 @@ pub fn render_and_write_frame(
                 "render_median_luminance_cd_m2": f.render_median_y,
             })),
         }));
+    } else if prepared.photo_camera.is_linear() {
+        // Streamed: each tile becomes PNG rows as soon as it is done, so the frame is
+        // never whole in memory (a poster needs the memory of its tiles).
+        let o = &scene.output;
+        let setup = setup_frame(prepared, settings, prepared.tiling);
+        let mut film = PngFilm::create(
+            output,
+            (prepared.camera.width(), prepared.camera.height()),
+            png_bits as u8,
+            o.exposure_ev100,
+            o.tone_map,
+        )?;
+        render_frame(prepared, &setup, &mut film, progress)?;
+        film.finish()?;
     } else {
         let image = render(prepared, settings, progress);
         let o = &scene.output;

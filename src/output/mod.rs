@@ -5,6 +5,7 @@ pub mod before_after;
 pub mod exr;
 pub mod geotiff;
 pub mod png;
+pub mod png_film;
 pub mod sidecar;
 
 use std::path::{Path, PathBuf};

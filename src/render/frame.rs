@@ -67,6 +67,40 @@ pub fn tile_rows(prepared: &PreparedScene, tiling: Tiling) -> u32 {
     rows.min(align(height))
 }
 
+/// Bytes a tile keeps per sample while it renders: the visibility buffer and the G-buffer
+/// (88), the radiance (12), the wave jets and sky lobes over the water's spans (64 at most),
+/// and the film's tile (the montage layers': 68), rounded up.
+pub const TILE_BYTES_PER_SAMPLE: u64 = 256;
+/// Bytes per sample of a tile's mirrored view: its raster buffers and coverage bit.
+pub const MIRROR_BYTES_PER_SAMPLE: u64 = 96;
+
+/// The working memory of a frame of `prepared` on `threads` threads: the tiles in flight
+/// with their mirrored views (the pre-pass needs less), the shadow maps at their largest,
+/// and each triangle's rows. What a film keeps of the frame is the film's.
+pub fn working_bytes(prepared: &PreparedScene, threads: usize) -> u64 {
+    let camera = &prepared.camera;
+    let (width, height) = (u64::from(camera.width()), u64::from(camera.height()));
+    let rows = u64::from(tile_rows(prepared, prepared.tiling));
+    let reach = u64::from(reach_rows(prepared, prepared.tiling));
+    let window = if prepared.mirrored.is_some() {
+        (rows + 2 * reach).min(height)
+    } else {
+        0
+    };
+    let tiles_in_flight = (2 * threads.max(1) as u64).min(height.div_ceil(rows));
+    let per_tile = width * (rows * TILE_BYTES_PER_SAMPLE + window * MIRROR_BYTES_PER_SAMPLE);
+    let side = shadow_map_resolution(camera.width(), camera.height()) as u64;
+    let shadows = if prepared.shadow_sun.is_some() {
+        raster::shadow_map::CASCADES as u64 * side * side * 4
+    } else {
+        0
+    };
+    let triangles = 8
+        * (prepared.geometry.triangles.len()
+            + prepared.mirrored.as_ref().map_or(0, |m| m.triangles.len())) as u64;
+    tiles_in_flight * per_tile + shadows + triangles
+}
+
 /// The row ranges of the tiles of `rows` rows each.
 fn tiles(height: u32, rows: u32) -> Vec<Range<u32>> {
     (0..height.div_ceil(rows))

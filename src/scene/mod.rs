@@ -427,7 +427,10 @@ impl Validator<'_> {
             } else {
                 Err(self.error(
                     ("output", None, key),
-                    format!("must lie in [1, 16384], got {v}"),
+                    format!(
+                        "must lie in [1, {}], got {v}",
+                        crate::camera::MAX_IMAGE_SIDE
+                    ),
                 ))
             }
         };
@@ -648,7 +651,7 @@ impl Validator<'_> {
         };
         PinholeCamera::from_parameters(&parameters).map_err(|e| {
             let key = match e {
-                CameraError::ImageSize(..) | CameraError::TooManyPixels(..) => "image_size_px",
+                CameraError::ImageSize(..) => "image_size_px",
                 CameraError::FocalLength(_) => "focal_px",
                 CameraError::PrincipalPoint(..) => "principal_point_px",
                 _ => "k1",
