@@ -207,8 +207,21 @@ fn the_written_files_do_not_depend_on_tiles_or_threads() {
         for (rows, threads) in [("16", "1"), ("64", "2"), ("100000", "8"), ("48", "3")] {
             let out = dir.join(format!("lake-{rows}-{threads}.{extension}"));
             let result = std::process::Command::new(env!("CARGO_BIN_EXE_aquatint"))
-                .args(["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap()])
-                .args(["--width", "190", "--height", "101", "--samples", "2", "--quiet"])
+                .args([
+                    "render",
+                    scene.to_str().unwrap(),
+                    "-o",
+                    out.to_str().unwrap(),
+                ])
+                .args([
+                    "--width",
+                    "190",
+                    "--height",
+                    "101",
+                    "--samples",
+                    "2",
+                    "--quiet",
+                ])
                 .args(["--tile-rows", rows, "--threads", threads])
                 .output()
                 .unwrap();

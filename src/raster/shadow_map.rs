@@ -96,6 +96,11 @@ pub struct SunShadows {
     starts_sq: Vec<f64>,
     /// Per distance range; `None` where no receiver of the range can be shadowed.
     cascades: Vec<Option<Cascade>>,
+    /// The casters' light-space bounds widened by the filter's reach in the coarsest
+    /// cascade: a point outside is lit in every map (every texel its filter reads lies
+    /// outside the casters, at depth ∞), and is answered without a map read. Most of a
+    /// shore view lies outside a pier's shadow.
+    shadowed_within: Bounds,
 }
 
 impl SunShadows {
@@ -142,6 +147,7 @@ impl SunShadows {
             log_step: (far_m / near_m).ln() / CASCADES as f64,
             starts_sq: Vec::new(),
             cascades: Vec::new(),
+            shadowed_within: receivers.caster_bounds,
         };
         shadows.starts_sq = (1..CASCADES)
             .map(|k| (near_m * (k as f64 * shadows.log_step).exp()).powi(2))
@@ -176,6 +182,17 @@ impl SunShadows {
             .iter()
             .map(|b| (!b.is_empty()).then(|| rasterize_cascade(&triangles, b, resolution.max(16))))
             .collect();
+        // The filter reads the 3 × 3 texels around the point's: their centres lie within
+        // two texels of it.
+        let reach = 2.0
+            * shadows
+                .cascades
+                .iter()
+                .flatten()
+                .map(|c| c.texel_m)
+                .fold(0.0, f64::max);
+        let b = &mut shadows.shadowed_within;
+        (b.min, b.max) = (b.min - DVec2::splat(reach), b.max + DVec2::splat(reach));
         shadows
             .cascades
             .iter()
@@ -210,6 +227,9 @@ impl SunShadows {
     pub fn sun_visibility(&self, position: Vec3, normal: Vec3) -> f32 {
         let p = position.as_dvec3();
         let across = self.frame.across(p);
+        if !self.shadowed_within.contains(across) {
+            return 1.0;
+        }
         let depth = p.dot(self.frame.w);
         let cos = (-normal.as_dvec3().dot(self.frame.w)).clamp(0.0, 1.0);
         let tan = (1.0 - cos * cos).sqrt() / cos.max(0.2);

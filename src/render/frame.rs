@@ -344,10 +344,12 @@ pub fn water_census(prepared: &PreparedScene, settings: &RenderSettings) -> Foot
         .fold(FootprintCensus::default(), |a, b| a.merge(b))
 }
 
-/// A tile's buffers, reused from pass to pass (and from tile to tile of one worker).
-struct TileScratch {
-    target: RasterTarget,
-    mirror: Option<(RasterTarget, Coverage)>,
+/// A tile's buffers, reused from pass to pass and from tile to tile of one worker: a frame
+/// allocates them once per worker, not once per tile (page faults were 5 % of a frame).
+#[derive(Default)]
+pub struct TileScratch {
+    target: Option<RasterTarget>,
+    mirror: Option<RasterTarget>,
     radiance: Vec<[f32; 3]>,
 }
 
@@ -365,9 +367,9 @@ pub fn render_frame<F: Film + Sync>(
     for group in tiles.chunks(in_flight) {
         let done: Vec<F::Tile> = group
             .par_iter()
-            .map(|rows| {
+            .map_init(TileScratch::default, |scratch, rows| {
                 let mut tile = film.tile(rows.clone());
-                render_tile(prepared, setup, rows.clone(), &mut tile, progress);
+                render_tile(prepared, setup, rows.clone(), scratch, &mut tile, progress);
                 tile
             })
             .collect();
@@ -384,6 +386,7 @@ pub fn render_tile(
     prepared: &PreparedScene,
     setup: &FrameSetup,
     rows: Range<u32>,
+    scratch: &mut TileScratch,
     tile: &mut dyn FilmTile,
     progress: &(dyn Fn() + Sync),
 ) {
@@ -398,11 +401,17 @@ pub fn render_tile(
         .as_ref()
         .zip(setup.mirrored_rows.as_ref())
         .map(|(geometry, spans)| (geometry, triangles_in(spans, &window)));
-    let mut scratch = TileScratch {
-        target: RasterTarget::for_rows(width, rows.clone()),
-        mirror: None,
-        radiance: vec![[0.0; 3]; width as usize * rows.len()],
+    let target = match &mut scratch.target {
+        Some(t) => {
+            t.set_rows(rows.clone());
+            t
+        }
+        none => none.insert(RasterTarget::for_rows(width, rows.clone())),
     };
+    scratch
+        .radiance
+        .resize(width as usize * rows.len(), [0.0; 3]);
+    let mut mirror_buffers = None;
     // With several samples per pixel, the waves are summed once per pixel, where the first
     // pass sees water, and extrapolated to the pixel's samples (`shade::wave_jets`).
     let use_jets = setup.offsets.len() > 1 && prepared.sun_on_water() != SunOnWater::Mirror;
@@ -411,7 +420,6 @@ pub fn render_tile(
     // (`shade::sky_lobes`).
     let mut sky_lobes: Option<PixelSkyLobes> = None;
     for (index, &offset) in setup.offsets.iter().enumerate() {
-        let target = &mut scratch.target;
         raster::render_rows_into(
             &prepared.geometry,
             camera,
@@ -439,9 +447,16 @@ pub fn render_tile(
         // The mirrored view, only where the pass sees water.
         let reflecting = match &mirrored {
             Some((geometry, triangles)) if sees_water(&target.gbuffer) => {
-                let (m, drawn) = scratch.mirror.get_or_insert_with(|| {
+                let (m, drawn) = mirror_buffers.get_or_insert_with(|| {
+                    let m = match scratch.mirror.take() {
+                        Some(mut m) => {
+                            m.set_rows(window.clone());
+                            m
+                        }
+                        None => RasterTarget::for_rows(width, window.clone()),
+                    };
                     (
-                        RasterTarget::for_rows(width, window.clone()),
+                        m,
                         Coverage::for_rows(width, window.start, window.len() as u32),
                     )
                 });
@@ -485,6 +500,9 @@ pub fn render_tile(
             gbuffer: &target.gbuffer,
             radiance: &scratch.radiance,
         });
+    }
+    if let Some((m, _)) = mirror_buffers {
+        scratch.mirror = Some(m);
     }
 }
 
