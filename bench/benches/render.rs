@@ -309,9 +309,58 @@ fn reflections(c: &mut Criterion) {
     group.finish();
 }
 
+/// The tiled frame (render::frame): 1 against 4 samples per pixel, 1 against 2 threads,
+/// the per-frame setup (pre-pass, shadow maps, wave grid) alone, and the tile height's cost
+/// (the image does not depend on it).
+fn tiles(c: &mut Criterion) {
+    use aquatint::render::frame::{Tiling, setup_frame};
+    use aquatint::render::render_tiled;
+    let scene = default_scene();
+    let settings = RenderSettings {
+        width: 1920,
+        height: 1080,
+        samples_per_pixel: 4,
+        time_s: 0.0,
+    };
+    let prepared = prepare(&scene, &settings).unwrap();
+    let mut group = c.benchmark_group("tiled frame 1920x1080");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(20));
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        for samples in [1, 4] {
+            let settings = RenderSettings {
+                samples_per_pixel: samples,
+                ..settings
+            };
+            group.bench_function(format!("{samples} spp, {threads} threads"), |b| {
+                b.iter(|| pool.install(|| render(&prepared, &settings, &|| {})))
+            });
+        }
+    }
+    group.bench_function("frame setup (pre-pass, shadow maps)", |b| {
+        b.iter(|| black_box(setup_frame(&prepared, &settings, Tiling::default()).offsets.len()))
+    });
+    for rows in [16, 64, 256] {
+        let tiling = Tiling {
+            tile_rows: Some(rows),
+            ..Tiling::default()
+        };
+        group.bench_function(format!("4 spp, tiles of {rows} rows"), |b| {
+            b.iter(|| render_tiled(&prepared, &settings, tiling, &|| {}))
+        });
+    }
+    group.finish();
+}
+
 criterion_group!(
     benches,
     frame,
+    tiles,
     setup,
     bathymetry,
     waves,
