@@ -131,23 +131,23 @@ pub(crate) fn node_of_depth(tau: f64) -> f64 {
 
 /// Multilinear interpolation of the column and bottom tables, which share one row-major grid
 /// of `shape`, at the located `axes` (interval index and weight of the upper node per axis).
+/// `CORNERS` is 2^N (a const generic expression is not stable Rust).
+///
+/// Each corner's weight is the product of its axes' weights taken in axis order, and the
+/// corners are summed in the order of their bits (axis 0 the lowest), skipping those of
+/// weight zero: the same products and sums as the corner-by-corner loop this replaces (the
+/// tests keep it as the reference), so the same bits, with the weights built by doubling
+/// (2^(N+1) − 2 products instead of N·2^N, and no branch per axis and corner).
 #[inline]
-fn interpolate<const N: usize>(
+fn interpolate<const N: usize, const CORNERS: usize>(
     axes: &[(usize, f64); N],
     shape: &[usize; N],
     column: &[f64],
     bottom: &[f64],
 ) -> Factors {
+    let (weights, index) = corners::<N, CORNERS>(axes, shape);
     let (mut c, mut b) = (0.0, 0.0);
-    for corner in 0..(1usize << N) {
-        let mut weight = 1.0;
-        let mut k = 0;
-        for axis in 0..N {
-            let (i, f) = axes[axis];
-            let upper = (corner >> axis) & 1 == 1;
-            k = k * shape[axis] + i + upper as usize;
-            weight *= if upper { f } else { 1.0 - f };
-        }
+    for (&weight, &k) in weights.iter().zip(&index) {
         if weight != 0.0 {
             c += weight * column[k];
             b += weight * bottom[k];
@@ -159,6 +159,48 @@ fn interpolate<const N: usize>(
     }
 }
 
+/// As [`interpolate`], the column table alone.
+#[inline]
+fn interpolate_column<const N: usize, const CORNERS: usize>(
+    axes: &[(usize, f64); N],
+    shape: &[usize; N],
+    column: &[f64],
+) -> f64 {
+    let (weights, index) = corners::<N, CORNERS>(axes, shape);
+    let mut c = 0.0;
+    for (&weight, &k) in weights.iter().zip(&index) {
+        if weight != 0.0 {
+            c += weight * column[k];
+        }
+    }
+    c
+}
+
+/// The weights and flat indices of the 2^N corners of the located cell, corner `m` having the
+/// upper node on axis `a` where bit `a` of `m` is set. Weight m = ((1·w₀)·w₁)···w_{N−1}, the
+/// factors in axis order.
+#[inline(always)]
+fn corners<const N: usize, const CORNERS: usize>(
+    axes: &[(usize, f64); N],
+    shape: &[usize; N],
+) -> ([f64; CORNERS], [usize; CORNERS]) {
+    const { assert!(CORNERS == 1 << N) };
+    let stride = |axis: usize| -> usize { shape[axis + 1..].iter().product() };
+    let mut weights = [1.0; CORNERS];
+    let mut index = [0usize; CORNERS];
+    index[0] = (0..N).map(|axis| axes[axis].0 * stride(axis)).sum();
+    let mut filled = 1;
+    for (axis, &(_, f)) in axes.iter().enumerate() {
+        let step = stride(axis);
+        for m in 0..filled {
+            weights[m + filled] = weights[m] * f;
+            weights[m] *= 1.0 - f;
+            index[m + filled] = index[m] + step;
+        }
+        filled *= 2;
+    }
+    (weights, index)
+}
 impl MultipleScattering {
     /// The shipped table (parsed once).
     pub fn shipped() -> &'static MultipleScattering {
@@ -213,26 +255,34 @@ impl MultipleScattering {
     /// The factors for QSS albedo `x`, optical depth `tau` (may be ∞), source and view
     /// cosines and the cosine of their relative azimuth.
     pub fn factors(&self, x: f64, tau: f64, mu0: f64, mu: f64, cos_dphi: f64) -> Factors {
-        static LOG_X_NODES: OnceLock<[f64; X_NODES.len()]> = OnceLock::new();
-        let log_nodes = LOG_X_NODES.get_or_init(|| std::array::from_fn(|i| X_NODES[i].ln()));
-        let axes = [
-            locate(log_nodes, x.max(1e-12).ln()),
-            locate(DEPTH_NODES, node_of_depth(tau)),
+        self.factors_at(&[
+            locate_x(x),
+            locate_depth(tau),
             locate_cosine(MU0_NODES, mu0),
             locate_cosine(MU_NODES, mu),
             locate(COS_DPHI_NODES, cos_dphi),
-        ];
-        interpolate(&axes, &SHAPE, &self.column, &self.bottom)
+        ])
     }
 
-    /// Tabulates `f(τ′, μ, cos Δφ)` on the (s, μ, cos Δφ) grid.
-    fn reduce(f: impl Fn(f64, f64, f64) -> Factors) -> SourceCorrection {
+    /// The factors at located axes (X, s, μ0′, μ, cos Δφ).
+    #[inline]
+    fn factors_at(&self, axes: &[(usize, f64); 5]) -> Factors {
+        interpolate::<5, 32>(axes, &SHAPE, &self.column, &self.bottom)
+    }
+
+    /// Tabulates on the (s, μ, cos Δφ) grid: `row(s, μ)` gives the factors at every cos Δφ
+    /// node for the located depth and view nodes. Each node is located once per table, not
+    /// once per lookup (the location is the same function of the same node, so the same
+    /// bits as locating it in every [`Self::factors`] call).
+    fn reduce(
+        row: impl Fn((usize, f64), (usize, f64)) -> [Factors; COS_DPHI_NODES.len()],
+    ) -> SourceCorrection {
         let mut column = Vec::with_capacity(REDUCED.iter().product());
         let mut bottom = Vec::with_capacity(column.capacity());
         for &s in DEPTH_NODES {
+            let at_s = locate_depth(depth_of_node(s));
             for &mu in MU_NODES {
-                for &cos_dphi in COS_DPHI_NODES {
-                    let v = f(depth_of_node(s), mu, cos_dphi);
+                for v in row(at_s, locate_cosine(MU_NODES, mu)) {
                     column.push(v.column);
                     bottom.push(v.bottom);
                 }
@@ -240,6 +290,38 @@ impl MultipleScattering {
         }
         SourceCorrection { column, bottom }
     }
+}
+
+/// The located X axis (interpolation in log X).
+fn locate_x(x: f64) -> (usize, f64) {
+    static LOG_X_NODES: OnceLock<[f64; X_NODES.len()]> = OnceLock::new();
+    let log_nodes = LOG_X_NODES.get_or_init(|| std::array::from_fn(|i| X_NODES[i].ln()));
+    locate(log_nodes, x.max(1e-12).ln())
+}
+
+/// The located depth axis of an optical depth τ′ (interpolation in s = τ′/(1 + τ′)).
+fn locate_depth(tau: f64) -> (usize, f64) {
+    locate(DEPTH_NODES, node_of_depth(tau))
+}
+
+/// The cos Δφ table nodes, located.
+fn located_azimuth_nodes() -> &'static [(usize, f64); COS_DPHI_NODES.len()] {
+    static NODES: OnceLock<[(usize, f64); COS_DPHI_NODES.len()]> = OnceLock::new();
+    NODES.get_or_init(|| std::array::from_fn(|j| locate(COS_DPHI_NODES, COS_DPHI_NODES[j])))
+}
+
+/// Azimuth steps of the mean over the relative azimuth (midpoint rule on [0, π]).
+const AZIMUTH_MEAN_STEPS: usize = 16;
+
+/// cos Δφ of each step of the azimuth mean, located.
+fn located_azimuth_steps() -> &'static [(usize, f64); AZIMUTH_MEAN_STEPS] {
+    static STEPS: OnceLock<[(usize, f64); AZIMUTH_MEAN_STEPS]> = OnceLock::new();
+    STEPS.get_or_init(|| {
+        std::array::from_fn(|k| {
+            let phi = std::f64::consts::PI * (k as f64 + 0.5) / AZIMUTH_MEAN_STEPS as f64;
+            locate(COS_DPHI_NODES, phi.cos())
+        })
+    })
 }
 
 /// The table reduced for one water (its X) and one collimated source (its μ0′): factors over
@@ -255,30 +337,52 @@ const REDUCED: [usize; 3] = [DEPTH_NODES.len(), MU_NODES.len(), COS_DPHI_NODES.l
 
 impl MultipleScattering {
     pub fn for_source(&self, x: f64, mu0: f64) -> SourceCorrection {
-        MultipleScattering::reduce(|tau, mu, cos_dphi| self.factors(x, tau, mu0, mu, cos_dphi))
+        let (at_x, at_mu0) = (locate_x(x), locate_cosine(MU0_NODES, mu0));
+        MultipleScattering::reduce(|at_s, at_mu| {
+            located_azimuth_nodes()
+                .map(|at_dphi| self.factors_at(&[at_x, at_s, at_mu0, at_mu, at_dphi]))
+        })
     }
 
     /// The table reduced for one water and diffuse light arriving at refracted cosine μ0′
     /// from every azimuth (a ring of sky): the factors averaged over the relative azimuth,
-    /// so the result does not depend on the cos Δφ it is looked up at.
+    /// so the result does not depend on the cos Δφ it is looked up at (one mean per (s, μ)
+    /// node, repeated along cos Δφ).
     pub fn for_diffuse(&self, x: f64, mu0: f64) -> SourceCorrection {
-        MultipleScattering::reduce(|tau, mu, _| self.factors_azimuth_mean(x, tau, mu0, mu))
+        let (at_x, at_mu0) = (locate_x(x), locate_cosine(MU0_NODES, mu0));
+        MultipleScattering::reduce(|at_s, at_mu| {
+            [self.azimuth_mean_at(at_x, at_s, at_mu0, at_mu); COS_DPHI_NODES.len()]
+        })
     }
 
     /// The factors averaged over the relative azimuth (for diffuse sky light, whose patches
     /// come from every azimuth).
     pub fn factors_azimuth_mean(&self, x: f64, tau: f64, mu0: f64, mu: f64) -> Factors {
-        const STEPS: usize = 16;
+        self.azimuth_mean_at(
+            locate_x(x),
+            locate_depth(tau),
+            locate_cosine(MU0_NODES, mu0),
+            locate_cosine(MU_NODES, mu),
+        )
+    }
+
+    /// [`Self::factors_azimuth_mean`] at located axes.
+    fn azimuth_mean_at(
+        &self,
+        at_x: (usize, f64),
+        at_s: (usize, f64),
+        at_mu0: (usize, f64),
+        at_mu: (usize, f64),
+    ) -> Factors {
         let (mut column, mut bottom) = (0.0, 0.0);
-        for k in 0..STEPS {
-            let phi = std::f64::consts::PI * (k as f64 + 0.5) / STEPS as f64;
-            let f = self.factors(x, tau, mu0, mu, phi.cos());
+        for &at_dphi in located_azimuth_steps() {
+            let f = self.factors_at(&[at_x, at_s, at_mu0, at_mu, at_dphi]);
             column += f.column;
             bottom += f.bottom;
         }
         Factors {
-            column: column / STEPS as f64,
-            bottom: bottom / STEPS as f64,
+            column: column / AZIMUTH_MEAN_STEPS as f64,
+            bottom: bottom / AZIMUTH_MEAN_STEPS as f64,
         }
     }
 }
@@ -287,13 +391,15 @@ impl SourceCorrection {
     #[inline]
     pub fn factors(&self, tau: f64, mu: f64, cos_dphi: f64) -> Factors {
         let axes = [
-            locate(DEPTH_NODES, node_of_depth(tau)),
+            locate_depth(tau),
             locate_cosine(MU_NODES, mu),
             locate(COS_DPHI_NODES, cos_dphi),
         ];
-        interpolate(&axes, &REDUCED, &self.column, &self.bottom)
+        interpolate::<3, 8>(&axes, &REDUCED, &self.column, &self.bottom)
     }
 }
+
+const DEPTH_REDUCED: [usize; 2] = [MU_NODES.len(), COS_DPHI_NODES.len()];
 
 /// The table reduced further for one depth: factors over (μ, cos Δφ), bilinear.
 #[derive(Clone, Debug)]
@@ -353,12 +459,15 @@ impl DepthCorrection {
     #[inline]
     pub fn factors_in(&self, cell: ViewCell) -> Factors {
         let axes = [(cell.i, cell.fi), (cell.j, cell.fj)];
-        interpolate(
-            &axes,
-            &[MU_NODES.len(), COS_DPHI_NODES.len()],
-            &self.column,
-            &self.bottom,
-        )
+        interpolate::<2, 4>(&axes, &DEPTH_REDUCED, &self.column, &self.bottom)
+    }
+
+    /// The column factor alone, for a view located beforehand (the sky's per-patch sums
+    /// need no bottom factor).
+    #[inline]
+    pub fn column_in(&self, cell: ViewCell) -> f64 {
+        let axes = [(cell.i, cell.fi), (cell.j, cell.fj)];
+        interpolate_column::<2, 4>(&axes, &DEPTH_REDUCED, &self.column)
     }
 }
 
@@ -442,6 +551,162 @@ mod tests {
             previous > 2.0,
             "deep turbid water: QSS is low by more than half ({previous})"
         );
+    }
+
+    /// The corner-by-corner interpolation that `interpolate` replaced: the reference for its
+    /// bits.
+    fn interpolate_reference<const N: usize>(
+        axes: &[(usize, f64); N],
+        shape: &[usize; N],
+        column: &[f64],
+        bottom: &[f64],
+    ) -> Factors {
+        let (mut c, mut b) = (0.0, 0.0);
+        for corner in 0..(1usize << N) {
+            let mut weight = 1.0;
+            let mut k = 0;
+            for axis in 0..N {
+                let (i, f) = axes[axis];
+                let upper = (corner >> axis) & 1 == 1;
+                k = k * shape[axis] + i + upper as usize;
+                weight *= if upper { f } else { 1.0 - f };
+            }
+            if weight != 0.0 {
+                c += weight * column[k];
+                b += weight * bottom[k];
+            }
+        }
+        Factors {
+            column: c,
+            bottom: b,
+        }
+    }
+
+    /// The lookup as it was before the reductions located their nodes once.
+    fn factors_reference(
+        t: &MultipleScattering,
+        x: f64,
+        tau: f64,
+        mu0: f64,
+        mu: f64,
+        cos_dphi: f64,
+    ) -> Factors {
+        let log_nodes: Vec<f64> = X_NODES.iter().map(|x| x.ln()).collect();
+        let axes = [
+            locate(&log_nodes, x.max(1e-12).ln()),
+            locate(DEPTH_NODES, node_of_depth(tau)),
+            locate_cosine(MU0_NODES, mu0),
+            locate_cosine(MU_NODES, mu),
+            locate(COS_DPHI_NODES, cos_dphi),
+        ];
+        interpolate_reference(&axes, &SHAPE, &t.column, &t.bottom)
+    }
+
+    fn same_bits(a: Factors, b: Factors) -> bool {
+        a.column.to_bits() == b.column.to_bits() && a.bottom.to_bits() == b.bottom.to_bits()
+    }
+
+    /// Points spread over and beyond the table's range (a fixed linear congruential sequence).
+    fn points(count: usize) -> Vec<[f64; 5]> {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..count)
+            .map(|_| {
+                [
+                    (0.5 * next()).powi(2),
+                    if next() < 0.1 {
+                        f64::INFINITY
+                    } else {
+                        5.0 * next()
+                    },
+                    0.6 + 0.4 * next(),
+                    0.6 + 0.4 * next(),
+                    2.1 * next() - 1.05,
+                ]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn lookups_give_the_corner_by_corner_interpolations_bits() {
+        let t = MultipleScattering::shipped();
+        for [x, tau, mu0, mu, cos_dphi] in points(2000) {
+            let f = t.factors(x, tau, mu0, mu, cos_dphi);
+            let reference = factors_reference(t, x, tau, mu0, mu, cos_dphi);
+            assert!(
+                same_bits(f, reference),
+                "{x} {tau} {mu0} {mu} {cos_dphi}: {f:?} vs {reference:?}"
+            );
+            // The reduced tables: trilinear and bilinear.
+            let source = t.for_source(x, mu0);
+            let axes = [
+                locate(DEPTH_NODES, node_of_depth(tau)),
+                locate_cosine(MU_NODES, mu),
+                locate(COS_DPHI_NODES, cos_dphi),
+            ];
+            let reference = interpolate_reference(&axes, &REDUCED, &source.column, &source.bottom);
+            assert!(same_bits(source.factors(tau, mu, cos_dphi), reference));
+            let depth = source.at_depth(tau);
+            let cell = ViewCell::new(mu, cos_dphi);
+            let reference = interpolate_reference(
+                &[(cell.i, cell.fi), (cell.j, cell.fj)],
+                &DEPTH_REDUCED,
+                &depth.column,
+                &depth.bottom,
+            );
+            assert!(same_bits(depth.factors_in(cell), reference));
+            assert_eq!(depth.column_in(cell).to_bits(), reference.column.to_bits());
+        }
+    }
+
+    #[test]
+    fn reductions_give_the_bits_of_a_lookup_per_node() {
+        // The per-frame tables locate X, μ0′ and every node once; a lookup per node, as the
+        // tables were built before, must give the same bits.
+        let t = MultipleScattering::shipped();
+        for [x, _, mu0, _, _] in points(40) {
+            let source = t.for_source(x, mu0);
+            let diffuse = t.for_diffuse(x, mu0);
+            let mut k = 0;
+            for &s in DEPTH_NODES {
+                let tau = depth_of_node(s);
+                for &mu in MU_NODES {
+                    let mean = {
+                        let (mut column, mut bottom) = (0.0, 0.0);
+                        for step in 0..16 {
+                            let phi = std::f64::consts::PI * (step as f64 + 0.5) / 16.0;
+                            let f = factors_reference(t, x, tau, mu0, mu, phi.cos());
+                            column += f.column;
+                            bottom += f.bottom;
+                        }
+                        Factors {
+                            column: column / 16.0,
+                            bottom: bottom / 16.0,
+                        }
+                    };
+                    assert!(same_bits(t.factors_azimuth_mean(x, tau, mu0, mu), mean));
+                    for &cos_dphi in COS_DPHI_NODES {
+                        let direct = factors_reference(t, x, tau, mu0, mu, cos_dphi);
+                        let reduced = Factors {
+                            column: source.column[k],
+                            bottom: source.bottom[k],
+                        };
+                        assert!(same_bits(reduced, direct), "x {x} μ0′ {mu0} node {k}");
+                        let reduced = Factors {
+                            column: diffuse.column[k],
+                            bottom: diffuse.bottom[k],
+                        };
+                        assert!(same_bits(reduced, mean), "diffuse x {x} μ0′ {mu0} node {k}");
+                        k += 1;
+                    }
+                }
+            }
+        }
     }
 
     #[test]
