@@ -17,11 +17,14 @@
 //!   travels at one path cosine μ̄ (its irradiance-weighted mean, 0.851 for a uniform sky at
 //!   n = 1.34), carrying E_sky(0⁻), with the exact irradiance-weighted mean phase function.
 
+use super::multiple_scattering::{DepthCorrection, ViewCell};
+use super::phase::PhaseFunction;
 use super::{fresnel, qss, water::WaterOptics};
 use crate::numeric::quadrature::GaussLegendre;
 use crate::radiometry::{Irradiance, Radiance, Rgb};
 use glam::DVec3;
 use std::f64::consts::PI;
+use std::sync::OnceLock;
 
 /// Zenith rings (Gauss–Legendre in cosθ_air) and azimuths of the sky quadrature.
 pub const RINGS: usize = 16;
@@ -36,11 +39,6 @@ const TABLE_LEN: usize = VIEW_COSINE_NODES * AZIMUTH_NODES;
 /// A multiplier of each sky ring's column term: (channel, ring, μ_view, depth) → factor
 /// (the multiple-scattering correction; `None` is 1).
 pub type RingFactor<'a> = Option<&'a (dyn Fn(usize, usize, f64, f64) -> f64 + Sync)>;
-
-/// A multiplier of each sky patch's column term for a view at one depth:
-/// (channel, ring, μ_view, cos Δφ between the patch's and the view light's propagation) →
-/// factor.
-pub type PatchFactor<'a> = &'a (dyn Fn(usize, usize, f64, f64) -> f64 + Sync);
 
 /// How sky light inside the water is computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -59,11 +57,21 @@ struct Ring {
     mu_refracted: f64,
     /// Irradiance below the surface from the whole ring, per channel.
     irradiance_below: Rgb,
-    /// T_r(v) = Σ_φ p(γ) dE per channel on the view table.
-    phase_weighted: [Vec<f64>; 3],
-    /// The ring's patches: refracted propagation direction and irradiance below, for sums
-    /// that weight each patch by its own azimuth (the multiple-scattering correction).
+    /// The ring's patches: refracted propagation direction and irradiance below.
     patches: Vec<(DVec3, Rgb)>,
+}
+
+/// The phase-weighted tables over the view directions, which only some frames use: the
+/// per-sample sky sums (a depth per sample), the collapsed table of plain QSS and the
+/// effective sun. A frame of `qss-ms` at one depth sums every patch with its own correction
+/// instead ([`RefractedSkyLight::at_depth_corrected`]) and never needs them, so they are
+/// built on first use.
+#[derive(Clone, Debug)]
+struct PhaseTables {
+    /// T_r(v) = Σ_φ p(γ) dE per ring, per channel, on the view table.
+    phase_weighted: Vec<[Vec<f64>; 3]>,
+    /// p̄ = Σ p dE / Σ dE per channel on the view table (effective sun).
+    mean_phase: [Vec<f64>; 3],
 }
 
 /// The refracted sky light of one frame.
@@ -73,8 +81,9 @@ pub struct RefractedSkyLight {
     irradiance_below: Irradiance,
     mean_cosine: Rgb,
     sun_azimuth: DVec3,
-    /// p̄ = Σ p dE / Σ dE per channel on the view table (effective sun).
-    mean_phase: [Vec<f64>; 3],
+    /// The water's phase function per channel, for the tables built on first use.
+    phases: [PhaseFunction; 3],
+    tables: OnceLock<PhaseTables>,
 }
 
 /// Where a view direction falls in the tables: two indices and two weights.
@@ -109,7 +118,6 @@ impl RefractedSkyLight {
         let sun_azimuth = DVec3::new(sun_direction.x, sun_direction.y, 0.0)
             .try_normalize()
             .unwrap_or(DVec3::Y);
-        let view_directions = view_directions(sun_azimuth);
 
         let d_phi = 2.0 * PI / AZIMUTHS as f64;
         let rings: Vec<Ring> = GaussLegendre::new(RINGS)
@@ -135,26 +143,9 @@ impl RefractedSkyLight {
                     })
                     .collect();
                 let irradiance_below = patches.iter().fold(Rgb::ZERO, |acc, p| acc + p.1);
-                let phase_weighted = std::array::from_fn(|channel| {
-                    if irradiance_below.0[channel] == 0.0 {
-                        // A black ring (a black sky): nothing to tabulate.
-                        return vec![0.0; TABLE_LEN];
-                    }
-                    let phase = water.phase(channel);
-                    view_directions
-                        .iter()
-                        .map(|v| {
-                            patches
-                                .iter()
-                                .map(|(d, e)| e.0[channel] * phase.value(d.dot(*v)))
-                                .sum()
-                        })
-                        .collect()
-                });
                 Ring {
                     mu_refracted,
                     irradiance_below,
-                    phase_weighted,
                     patches,
                 }
             })
@@ -167,11 +158,74 @@ impl RefractedSkyLight {
             acc + r.irradiance_below * r.mu_refracted
         });
         let mean_cosine = weighted_cosine.zip(total, |w, t| if t > 0.0 { w / t } else { 0.85 });
+        RefractedSkyLight {
+            rings,
+            irradiance_below: Irradiance(total),
+            mean_cosine,
+            sun_azimuth,
+            phases: std::array::from_fn(|c| water.phase(c).clone()),
+            tables: OnceLock::new(),
+        }
+    }
+
+    /// The phase-weighted tables, built on first use.
+    fn tables(&self) -> &PhaseTables {
+        self.tables.get_or_init(|| self.build_tables())
+    }
+
+    /// T_r(v) for every ring and view node, and p̄ from them. Where the channels share one
+    /// phase function (every water but a spectral mixture per band), p(γ) is evaluated once
+    /// per patch and view for the three; each channel's sum runs over the same terms in the
+    /// same order either way.
+    fn build_tables(&self) -> PhaseTables {
+        let view_directions = view_directions(self.sun_azimuth);
+        let shared = shared_phase(self.phases.each_ref());
+        let phase_weighted: Vec<[Vec<f64>; 3]> = self
+            .rings
+            .iter()
+            .map(|ring| {
+                // A black ring (a black sky): nothing to tabulate.
+                let lit: [bool; 3] = std::array::from_fn(|c| ring.irradiance_below.0[c] != 0.0);
+                let mut table: [Vec<f64>; 3] = std::array::from_fn(|c| {
+                    if lit[c] {
+                        Vec::with_capacity(TABLE_LEN)
+                    } else {
+                        vec![0.0; TABLE_LEN]
+                    }
+                });
+                for v in &view_directions {
+                    // −0.0: the neutral element of f64's `Sum`, which these sums were.
+                    let mut sums = [-0.0f64; 3];
+                    for (d, e) in &ring.patches {
+                        let cos_gamma = d.dot(*v);
+                        match shared {
+                            Some(phase) => {
+                                let p = phase.value(cos_gamma);
+                                for (sum, e) in sums.iter_mut().zip(e.0) {
+                                    *sum += e * p;
+                                }
+                            }
+                            None => {
+                                for ((sum, e), phase) in sums.iter_mut().zip(e.0).zip(&self.phases)
+                                {
+                                    *sum += e * phase.value(cos_gamma);
+                                }
+                            }
+                        }
+                    }
+                    for c in (0..3).filter(|&c| lit[c]) {
+                        table[c].push(sums[c]);
+                    }
+                }
+                table
+            })
+            .collect();
+        let total = self.irradiance_below.0;
         let mean_phase = std::array::from_fn(|channel| {
-            let phase = water.phase(channel);
+            let phase = &self.phases[channel];
             (0..TABLE_LEN)
                 .map(|k| {
-                    let sum: f64 = rings.iter().map(|r| r.phase_weighted[channel][k]).sum();
+                    let sum: f64 = phase_weighted.iter().map(|r| r[channel][k]).sum();
                     let t = total.0[channel];
                     if t > 0.0 {
                         sum / t
@@ -181,11 +235,8 @@ impl RefractedSkyLight {
                 })
                 .collect()
         });
-        RefractedSkyLight {
-            rings,
-            irradiance_below: Irradiance(total),
-            mean_cosine,
-            sun_azimuth,
+        PhaseTables {
+            phase_weighted,
             mean_phase,
         }
     }
@@ -229,7 +280,8 @@ impl RefractedSkyLight {
 
     /// p̄(v) per channel (effective sun).
     pub fn mean_phase(&self, at: TableCoordinates) -> Rgb {
-        Rgb(std::array::from_fn(|c| at.lookup(&self.mean_phase[c])))
+        let tables = self.tables();
+        Rgb(std::array::from_fn(|c| at.lookup(&tables.mean_phase[c])))
     }
 
     /// The sky's QSS column term L_u(0⁻) for the in-water view cosine `mu_view`, depth
@@ -246,23 +298,22 @@ impl RefractedSkyLight {
         let b = water.scattering();
         let c_prime = water.qss_attenuation();
         let scale = |c: usize, ring: usize| factor.map_or(1.0, |f| f(c, ring, mu_view, depth_m));
+        let tables = self.tables();
         Rgb(std::array::from_fn(|c| match method {
             SkyLightMethod::EffectiveSun => {
                 qss::column_radiance(
                     b.0[c],
                     c_prime.0[c],
-                    at.lookup(&self.mean_phase[c]),
+                    at.lookup(&tables.mean_phase[c]),
                     self.irradiance_below.0.0[c],
                     self.mean_cosine.0[c],
                     mu_view,
                     depth_m,
                 ) * scale(c, usize::MAX)
             }
-            SkyLightMethod::Table => {
-                self.sum_over_rings(water, c, mu_view, depth_m, factor, |_, r| {
-                    at.lookup(&r.phase_weighted[c])
-                })
-            }
+            SkyLightMethod::Table => self.sum_over_rings(water, c, mu_view, depth_m, factor, |i| {
+                at.lookup(&tables.phase_weighted[i][c])
+            }),
         }))
     }
 
@@ -276,7 +327,7 @@ impl RefractedSkyLight {
         mu_view: f64,
         depth_m: f64,
         factor: RingFactor,
-        weighted: impl Fn(usize, &Ring) -> f64,
+        weighted: impl Fn(usize) -> f64,
     ) -> f64 {
         let b = water.scattering().0[c];
         let c_prime = water.qss_attenuation().0[c];
@@ -287,7 +338,7 @@ impl RefractedSkyLight {
                 let g =
                     qss::column_radiance(1.0, c_prime, 1.0, 1.0, r.mu_refracted, mu_view, depth_m);
                 let scale = factor.map_or(1.0, |f| f(c, i, mu_view, depth_m));
-                b * weighted(i, r) * g * scale
+                b * weighted(i) * g * scale
             })
             .sum()
     }
@@ -329,13 +380,22 @@ impl RefractedSkyLight {
         depth_m: f64,
         factor: RingFactor,
     ) -> SkyLightAtDepth {
+        let b = water.scattering();
+        let tables = self.tables();
+        let paths = self.ring_paths(water, depth_m);
         let column = std::array::from_fn(|c| {
             (0..TABLE_LEN)
                 .map(|k| {
-                    let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
-                    self.sum_over_rings(water, c, mu, depth_m, factor, |_, r| {
-                        r.phase_weighted[c][k]
-                    })
+                    let row = k / AZIMUTH_NODES;
+                    let mu = row as f64 / (VIEW_COSINE_NODES - 1) as f64;
+                    // Σ_r b·T_r·g_r·factor_r, as `sum_over_rings` sums it, with g_r from the
+                    // view cosine's row.
+                    (0..self.rings.len())
+                        .map(|i| {
+                            let scale = factor.map_or(1.0, |f| f(c, i, mu, depth_m));
+                            b.0[c] * tables.phase_weighted[i][c][k] * paths[c][i][row] * scale
+                        })
+                        .sum()
                 })
                 .collect()
         });
@@ -346,45 +406,140 @@ impl RefractedSkyLight {
         }
     }
 
-    /// As [`Self::at_depth`], with every sky patch's part weighted by `factor` at its own
-    /// azimuth relative to the view: the multiple-scattering correction depends on that
-    /// azimuth, and a ring's patches come from all of them.
-    pub fn at_depth_per_patch(
-        &self,
-        water: &WaterOptics,
-        depth_m: f64,
-        factor: PatchFactor,
-    ) -> SkyLightAtDepth {
-        let directions = view_directions(self.sun_azimuth);
-        let column = std::array::from_fn(|c| {
-            let phase = water.phase(c);
-            directions
+    /// g_r(μ) = column_radiance(1, c′, 1, 1, μ0′_r, μ, z_d) per channel and ring at every view
+    /// cosine node: the tables' 33 × 33 view directions have only 33 cosines, so the closed
+    /// form (an expm1 and an exp) is taken once per row, not once per direction.
+    fn ring_paths(&self, water: &WaterOptics, depth_m: f64) -> [Vec<[f64; VIEW_COSINE_NODES]>; 3] {
+        let c_prime = water.qss_attenuation();
+        std::array::from_fn(|c| {
+            self.rings
                 .iter()
-                .map(|v| {
-                    let horizontal = (v.x * v.x + v.y * v.y).sqrt();
-                    self.sum_over_rings(water, c, v.z, depth_m, None, |ring, r| {
-                        r.patches
-                            .iter()
-                            .map(|(d, e)| {
-                                let norm = horizontal * (d.x * d.x + d.y * d.y).sqrt();
-                                let cos_dphi = if norm > 1e-12 {
-                                    ((d.x * v.x + d.y * v.y) / norm).clamp(-1.0, 1.0)
-                                } else {
-                                    -1.0
-                                };
-                                e.0[c] * phase.value(d.dot(*v)) * factor(c, ring, v.z, cos_dphi)
-                            })
-                            .sum()
+                .map(|r| {
+                    std::array::from_fn(|row| {
+                        let mu = row as f64 / (VIEW_COSINE_NODES - 1) as f64;
+                        qss::column_radiance(
+                            1.0,
+                            c_prime.0[c],
+                            1.0,
+                            1.0,
+                            r.mu_refracted,
+                            mu,
+                            depth_m,
+                        )
                     })
                 })
                 .collect()
-        });
+        })
+    }
+
+    /// As [`Self::at_depth`], with every sky patch's part weighted by its multiple-scattering
+    /// column factor at its own azimuth relative to the view: the correction depends on that
+    /// azimuth, and a ring's patches come from all of them. `corrections[r][c]` is ring r's
+    /// correction for channel c at this depth (`DepthCorrection::column_in`).
+    ///
+    /// The column of channel c at view v is Σ_r b·g_r(μ_v)·Σ_p dE_p·p(γ_pv)·k_r(μ_v, Δφ_pv).
+    /// What does not depend on the channel — the patch's relative azimuth, where it falls in
+    /// the correction's grid, and p(γ) where the channels share a phase function — is found
+    /// once per patch and view for the three channels, and g_r once per view cosine; each
+    /// channel's products and sums are the same, in the same order, as a sum per channel
+    /// would take (the tests keep that sum as the reference and compare bits).
+    pub fn at_depth_corrected(
+        &self,
+        water: &WaterOptics,
+        depth_m: f64,
+        corrections: &[[DepthCorrection; 3]],
+    ) -> SkyLightAtDepth {
+        assert_eq!(
+            corrections.len(),
+            self.rings.len(),
+            "one correction per ring"
+        );
+        let b = water.scattering();
+        let c_prime = water.qss_attenuation();
+        let phases: [&PhaseFunction; 3] = std::array::from_fn(|c| water.phase(c));
+        let shared = shared_phase(phases);
+        // |d_h| of every patch's direction.
+        let patch_horizontal: Vec<Vec<f64>> = self
+            .rings
+            .iter()
+            .map(|r| {
+                r.patches
+                    .iter()
+                    .map(|(d, _)| (d.x * d.x + d.y * d.y).sqrt())
+                    .collect()
+            })
+            .collect();
+        let mut column: [Vec<f64>; 3] = std::array::from_fn(|_| Vec::with_capacity(TABLE_LEN));
+        let rings = self.rings.len();
+        let mut paths = vec![[0.0f64; 3]; rings];
+        let mut paths_at = f64::NAN;
+        let mut ring_terms = vec![[0.0f64; 3]; rings];
+        for v in view_directions(self.sun_azimuth) {
+            // The directions come row by row: the same cosine, the same g_r.
+            if v.z.to_bits() != paths_at.to_bits() {
+                for (path, r) in paths.iter_mut().zip(&self.rings) {
+                    *path = std::array::from_fn(|c| {
+                        qss::column_radiance(
+                            1.0,
+                            c_prime.0[c],
+                            1.0,
+                            1.0,
+                            r.mu_refracted,
+                            v.z,
+                            depth_m,
+                        )
+                    });
+                }
+                paths_at = v.z;
+            }
+            let horizontal = (v.x * v.x + v.y * v.y).sqrt();
+            // The view cosine's place in the correction's grid, for every patch.
+            let view_cell = ViewCell::new(v.z, -1.0);
+            for (i, (ring, correction)) in self.rings.iter().zip(corrections).enumerate() {
+                // −0.0: the neutral element of f64's `Sum`, which these sums were.
+                let mut sums = [-0.0f64; 3];
+                for ((d, e), &patch_h) in ring.patches.iter().zip(&patch_horizontal[i]) {
+                    let norm = horizontal * patch_h;
+                    let cos_dphi = if norm > 1e-12 {
+                        ((d.x * v.x + d.y * v.y) / norm).clamp(-1.0, 1.0)
+                    } else {
+                        -1.0
+                    };
+                    let cell = view_cell.at_azimuth(cos_dphi);
+                    let cos_gamma = d.dot(v);
+                    match shared {
+                        Some(phase) => {
+                            let p = phase.value(cos_gamma);
+                            for c in 0..3 {
+                                sums[c] += e.0[c] * p * correction[c].column_in(cell);
+                            }
+                        }
+                        None => {
+                            for c in 0..3 {
+                                sums[c] += e.0[c]
+                                    * phases[c].value(cos_gamma)
+                                    * correction[c].column_in(cell);
+                            }
+                        }
+                    }
+                }
+                ring_terms[i] = std::array::from_fn(|c| b.0[c] * sums[c] * paths[i][c]);
+            }
+            for c in 0..3 {
+                column[c].push(ring_terms.iter().map(|t| t[c]).sum());
+            }
+        }
         SkyLightAtDepth {
             depth_m,
             column,
             bottom_irradiance: self.irradiance_at_depth(water, depth_m, SkyLightMethod::Table),
         }
     }
+}
+
+/// The one phase function of all three channels, if they share one.
+fn shared_phase(phases: [&PhaseFunction; 3]) -> Option<&PhaseFunction> {
+    (phases[0] == phases[1] && phases[1] == phases[2]).then_some(phases[0])
 }
 
 /// The tables' view directions (upward, unit), in table order, for the sun's azimuth.
@@ -423,6 +578,165 @@ mod tests {
 
     fn uniform_sky(_: DVec3) -> Radiance {
         Radiance(Rgb::splat(1000.0))
+    }
+
+    fn clear_sky(sun: DVec3) -> crate::sky::Sky {
+        crate::sky::Sky::from_horizontal_illuminance(
+            crate::sky::cie::CieDistribution::Clear,
+            15_000.0,
+            crate::sky::colour::SkyColour::new(20_000.0, 8_000.0),
+            sun,
+        )
+    }
+
+    /// The lake's water (one lobe in every channel), and one with a lobe per channel.
+    fn waters() -> [WaterOptics; 2] {
+        let (a, b) = (Rgb::new(0.38, 0.074, 0.037), Rgb::new(0.034, 0.035, 0.037));
+        let lobe = |e_f, e_b| PhaseFunction::beardsley_zaneveld(e_f, e_b).unwrap();
+        [
+            WaterOptics::new(1.333, a, b, 0.87, 0.45).unwrap(),
+            WaterOptics::with_phases(
+                1.333,
+                a,
+                b,
+                [lobe(0.87, 0.45), lobe(0.9, 0.3), lobe(0.6, 0.5)],
+            )
+            .unwrap(),
+        ]
+    }
+
+    fn same_bits(a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+    }
+
+    /// T_r(v) as it was built before the tables were lazy: per channel, per view, one sum
+    /// over the ring's patches.
+    fn phase_weighted_reference(
+        light: &RefractedSkyLight,
+        water: &WaterOptics,
+    ) -> Vec<[Vec<f64>; 3]> {
+        let views = view_directions(light.sun_azimuth);
+        light
+            .rings
+            .iter()
+            .map(|ring| {
+                std::array::from_fn(|c| {
+                    if ring.irradiance_below.0[c] == 0.0 {
+                        return vec![0.0; TABLE_LEN];
+                    }
+                    views
+                        .iter()
+                        .map(|v| {
+                            ring.patches
+                                .iter()
+                                .map(|(d, e)| e.0[c] * water.phase(c).value(d.dot(*v)))
+                                .sum()
+                        })
+                        .collect()
+                })
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_tables_built_on_first_use_are_the_per_channel_sums() {
+        let sun = DVec3::new(0.5, 0.3, 0.81).normalize();
+        let sky = clear_sky(sun);
+        for water in waters() {
+            let light = RefractedSkyLight::build(&|d| sky.radiance(d), &water, sun);
+            assert!(
+                light.tables.get().is_none(),
+                "not built before they are asked for"
+            );
+            let tables = light.tables();
+            let reference = phase_weighted_reference(&light, &water);
+            for (ring, expected) in tables.phase_weighted.iter().zip(&reference) {
+                for c in 0..3 {
+                    assert!(same_bits(&ring[c], &expected[c]), "channel {c}");
+                }
+            }
+            for c in 0..3 {
+                let total = light.irradiance_below.0.0[c];
+                let mean: Vec<f64> = (0..TABLE_LEN)
+                    .map(|k| reference.iter().map(|r| r[c][k]).sum::<f64>() / total)
+                    .collect();
+                assert!(
+                    same_bits(&tables.mean_phase[c], &mean),
+                    "mean phase, channel {c}"
+                );
+            }
+            // The collapsed table: Σ_r b·T_r·g_r with g_r taken per direction.
+            for depth in [1.0, 8.0, f64::INFINITY] {
+                let collapsed = light.at_depth(&water, depth, None);
+                for (c, column) in collapsed.column.iter().enumerate() {
+                    let expected: Vec<f64> = (0..TABLE_LEN)
+                        .map(|k| {
+                            let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
+                            light.sum_over_rings(&water, c, mu, depth, None, |i| reference[i][c][k])
+                        })
+                        .collect();
+                    assert!(same_bits(column, &expected), "{depth} m, channel {c}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_corrected_table_is_the_per_channel_sum_over_patches() {
+        use crate::optics::multiple_scattering::MultipleScattering;
+        let sun = DVec3::new(-0.4, 0.35, 0.85).normalize();
+        let sky = clear_sky(sun);
+        for water in waters() {
+            let light = RefractedSkyLight::build(&|d| sky.radiance(d), &water, sun);
+            for depth in [1.0, 8.0] {
+                let c_prime = water.qss_attenuation();
+                let per_ring: Vec<[DepthCorrection; 3]> = light
+                    .ring_cosines()
+                    .into_iter()
+                    .map(|mu0| {
+                        std::array::from_fn(|c| {
+                            MultipleScattering::shipped()
+                                .for_source([0.02, 0.08, 0.2][c], mu0)
+                                .at_depth(c_prime.0[c] * depth)
+                        })
+                    })
+                    .collect();
+                let table = light.at_depth_corrected(&water, depth, &per_ring);
+                assert!(
+                    light.tables.get().is_none(),
+                    "the corrected sum needs no T_r(v)"
+                );
+                // As the table was built before: per channel, per view, per ring, a sum over
+                // the patches with the factor looked up afresh for each.
+                let views = view_directions(light.sun_azimuth);
+                for (c, column) in table.column.iter().enumerate() {
+                    let expected: Vec<f64> = views
+                        .iter()
+                        .map(|v| {
+                            let horizontal = (v.x * v.x + v.y * v.y).sqrt();
+                            light.sum_over_rings(&water, c, v.z, depth, None, |ring| {
+                                light.rings[ring]
+                                    .patches
+                                    .iter()
+                                    .map(|(d, e)| {
+                                        let norm = horizontal * (d.x * d.x + d.y * d.y).sqrt();
+                                        let cos_dphi = if norm > 1e-12 {
+                                            ((d.x * v.x + d.y * v.y) / norm).clamp(-1.0, 1.0)
+                                        } else {
+                                            -1.0
+                                        };
+                                        e.0[c]
+                                            * water.phase(c).value(d.dot(*v))
+                                            * per_ring[ring][c].factors(v.z, cos_dphi).column
+                                    })
+                                    .sum()
+                            })
+                        })
+                        .collect();
+                    assert!(same_bits(column, &expected), "{depth} m, channel {c}");
+                }
+            }
+        }
     }
 
     #[test]

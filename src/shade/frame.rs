@@ -324,10 +324,7 @@ impl FrameLighting {
                                 })
                             })
                             .collect();
-                        let factor = |c: usize, ring: usize, mu: f64, cos_dphi: f64| {
-                            per_ring[ring][c].factors(mu, cos_dphi).column
-                        };
-                        sky_below.at_depth_per_patch(&water, depth, &factor)
+                        sky_below.at_depth_corrected(&water, depth, &per_ring)
                     }
                 })
             }
