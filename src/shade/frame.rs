@@ -13,6 +13,7 @@ use crate::radiometry::{Irradiance, Radiance, Rgb};
 use crate::scene::{Scene, SkyBrightness};
 use crate::sky::{Sky, cie::CieDistribution, colour::SkyColour, sun::Sun};
 use glam::DVec3;
+use std::sync::OnceLock;
 
 /// The multiple-scattering correction of one frame: per channel, the water's X, the table
 /// reduced for the sun's refracted cosine, for each sky ring, and for the effective sun.
@@ -20,8 +21,12 @@ use glam::DVec3;
 pub struct FrameMultipleScattering {
     pub x: Rgb,
     pub sun: [SourceCorrection; 3],
-    /// Per ring (azimuth-averaged), per channel.
-    pub sky_rings: Vec<[SourceCorrection; 3]>,
+    /// The table and μ0′ of each sky ring, for `sky_rings`.
+    table: &'static MultipleScattering,
+    ring_cosines: Vec<f64>,
+    /// Per ring (azimuth-averaged), per channel: only the sky sums of a sample whose depth
+    /// is not the frame's use them (a bathymetry), so they are reduced on first use.
+    sky_rings: OnceLock<Vec<[SourceCorrection; 3]>>,
     /// At the effective sun's μ̄ (azimuth-averaged), per channel.
     pub sky_effective: [SourceCorrection; 3],
     /// Everything above reduced for the scene's one depth, when it has one.
@@ -40,7 +45,7 @@ pub struct CorrectionAtDepth {
 
 impl FrameMultipleScattering {
     fn new(
-        table: &MultipleScattering,
+        table: &'static MultipleScattering,
         water: &WaterOptics,
         mu_sun: f64,
         sky: &RefractedSkyLight,
@@ -65,15 +70,23 @@ impl FrameMultipleScattering {
         });
         FrameMultipleScattering {
             sun,
-            sky_rings: sky
-                .ring_cosines()
-                .into_iter()
-                .map(|mu0| std::array::from_fn(|c| table.for_diffuse(x.0[c], mu0)))
-                .collect(),
+            table,
+            ring_cosines: sky.ring_cosines(),
+            sky_rings: OnceLock::new(),
             sky_effective,
             at_constant_depth,
             x,
         }
+    }
+
+    /// The table reduced for each sky ring (azimuth-averaged), per channel.
+    pub fn sky_rings(&self) -> &[[SourceCorrection; 3]] {
+        self.sky_rings.get_or_init(|| {
+            self.ring_cosines
+                .iter()
+                .map(|&mu0| std::array::from_fn(|c| self.table.for_diffuse(self.x.0[c], mu0)))
+                .collect()
+        })
     }
 
     /// The sky ring factor for `SkyLightMethod` sums; `ring` = usize::MAX is the effective sun.
@@ -89,7 +102,7 @@ impl FrameMultipleScattering {
         let correction = if ring == usize::MAX {
             &self.sky_effective[channel]
         } else {
-            &self.sky_rings[ring][channel]
+            &self.sky_rings()[ring][channel]
         };
         correction.factors(tau, mu, 0.0).column
     }
@@ -389,6 +402,65 @@ fn horizontal_irradiance(sky: &Sky) -> Irradiance {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_rings_reduced_on_first_use_are_the_eager_reductions() {
+        let sun = Sun::new(40f64.to_radians(), 200f64.to_radians(), 90_000.0, 5800.0);
+        let sky = Sky::from_horizontal_illuminance(
+            CieDistribution::Clear,
+            15_000.0,
+            SkyColour::new(20_000.0, 8_000.0),
+            sun.direction(),
+        );
+        let water = WaterOptics::new(
+            1.333,
+            Rgb::new(0.38, 0.074, 0.037),
+            Rgb::new(0.034, 0.035, 0.037),
+            0.87,
+            0.45,
+        )
+        .unwrap();
+        let frame = FrameLighting::from_parts(
+            sun,
+            sky,
+            water,
+            Rgb::splat(0.1),
+            None,
+            WaterModel::QssMultipleScattering,
+            SkyLightMethod::Table,
+        );
+        let m = frame
+            .multiple_scattering
+            .as_ref()
+            .expect("calibrated water");
+        assert!(
+            m.sky_rings.get().is_none(),
+            "not reduced before a sample asks"
+        );
+        let lazy = m.sky_rings();
+        let cosines = frame.sky_below.ring_cosines();
+        assert_eq!(lazy.len(), cosines.len());
+        let table = MultipleScattering::shipped();
+        for (ring, &mu0) in lazy.iter().zip(&cosines) {
+            for c in 0..3 {
+                let eager = table.for_diffuse(m.x.0[c], mu0);
+                for tau in [0.0, 0.3, 2.0, f64::INFINITY] {
+                    for mu in [0.5, 0.7, 0.9, 1.0] {
+                        let (a, b) = (ring[c].factors(tau, mu, 0.2), eager.factors(tau, mu, 0.2));
+                        assert_eq!(a.column.to_bits(), b.column.to_bits());
+                        assert_eq!(a.bottom.to_bits(), b.bottom.to_bits());
+                    }
+                }
+            }
+        }
+        // The sample's factor goes through them.
+        let tau = frame.water.qss_attenuation().0[1] * 2.5;
+        let direct = lazy[3][1].factors(tau, 0.8, 0.0).column;
+        assert_eq!(
+            m.sky_column_factor(&frame.water, 1, 3, 0.8, 2.5).to_bits(),
+            direct.to_bits()
+        );
+    }
 
     #[test]
     fn depth_tables_match_the_closed_forms() {
