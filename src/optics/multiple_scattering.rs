@@ -88,6 +88,24 @@ pub(crate) fn locate(nodes: &[f64], v: f64) -> (usize, f64) {
     (i, (v - nodes[i]) / (nodes[i + 1] - nodes[i]))
 }
 
+/// [`locate`] among the cos Δφ nodes −1, −½, 0, ½, 1, without the search: the sky's
+/// per-patch sums locate one azimuth per patch, view and ring (half a million per frame),
+/// and the binary search's branches, taken by the patch's azimuth, were mispredicted half
+/// the time. The interval is the count of inner nodes at or below the value (as the
+/// search's `n <= v`), and the weight divides by the spacing ½, exactly a doubling.
+#[inline]
+fn locate_azimuth(cos_dphi: f64) -> (usize, f64) {
+    const { assert!(matches!(COS_DPHI_NODES, [-1.0, -0.5, 0.0, 0.5, 1.0])) };
+    if cos_dphi.is_nan() || cos_dphi <= -1.0 {
+        return (0, 0.0);
+    }
+    if cos_dphi >= 1.0 {
+        return (3, 1.0);
+    }
+    let i = (cos_dphi >= -0.5) as usize + (cos_dphi >= 0.0) as usize + (cos_dphi >= 0.5) as usize;
+    (i, (cos_dphi - COS_DPHI_NODES[i]) * 2.0)
+}
+
 /// Locates a cosine among cosine nodes by its angle: the azimuthal part of the ratios scales
 /// with sin θ, which varies fastest exactly where the cosine does not (near the vertical), so
 /// interpolation is linear in θ = acos μ rather than in μ. Both node sets are in the same
@@ -260,7 +278,7 @@ impl MultipleScattering {
             locate_depth(tau),
             locate_cosine(MU0_NODES, mu0),
             locate_cosine(MU_NODES, mu),
-            locate(COS_DPHI_NODES, cos_dphi),
+            locate_azimuth(cos_dphi),
         ])
     }
 
@@ -393,7 +411,7 @@ impl SourceCorrection {
         let axes = [
             locate_depth(tau),
             locate_cosine(MU_NODES, mu),
-            locate(COS_DPHI_NODES, cos_dphi),
+            locate_azimuth(cos_dphi),
         ];
         interpolate::<3, 8>(&axes, &REDUCED, &self.column, &self.bottom)
     }
@@ -437,14 +455,14 @@ impl ViewCell {
     #[inline]
     pub fn new(mu: f64, cos_dphi: f64) -> ViewCell {
         let (i, fi) = locate_cosine(MU_NODES, mu);
-        let (j, fj) = locate(COS_DPHI_NODES, cos_dphi);
+        let (j, fj) = locate_azimuth(cos_dphi);
         ViewCell { i, fi, j, fj }
     }
 
     /// The same view cosine at another relative azimuth (no second cosine lookup).
     #[inline]
     pub fn at_azimuth(self, cos_dphi: f64) -> ViewCell {
-        let (j, fj) = locate(COS_DPHI_NODES, cos_dphi);
+        let (j, fj) = locate_azimuth(cos_dphi);
         ViewCell { j, fj, ..self }
     }
 }
@@ -661,6 +679,21 @@ mod tests {
             );
             assert!(same_bits(depth.factors_in(cell), reference));
             assert_eq!(depth.column_in(cell).to_bits(), reference.column.to_bits());
+        }
+    }
+
+    #[test]
+    fn the_azimuth_is_located_as_the_search_locates_it() {
+        let mut values = vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -2.0, 3.0, -0.0];
+        for &node in COS_DPHI_NODES {
+            values.extend([node, node.next_up(), node.next_down()]);
+        }
+        values.extend((0..=20_000).map(|k| -1.1 + 2.2 * k as f64 / 20_000.0));
+        values.extend((0..2_000).map(|k| (k as f64 * 0.618_033_988_749).sin()));
+        for v in values {
+            let (i, f) = locate_azimuth(v);
+            let (j, g) = locate(COS_DPHI_NODES, v);
+            assert_eq!((i, f.to_bits()), (j, g.to_bits()), "cos Δφ = {v}");
         }
     }
 
