@@ -24,7 +24,7 @@ use crate::numeric::quadrature::GaussLegendre;
 use crate::radiometry::{Irradiance, Radiance, Rgb};
 use glam::DVec3;
 use std::f64::consts::PI;
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 /// Zenith rings (Gauss–Legendre in cosθ_air) and azimuths of the sky quadrature.
 pub const RINGS: usize = 16;
@@ -98,9 +98,19 @@ impl TableCoordinates {
     #[inline]
     fn lookup(&self, table: &[f64]) -> f64 {
         let i = self.index;
-        let lo = table[i] * (1.0 - self.fv) + table[i + 1] * self.fv;
-        let hi =
-            table[i + AZIMUTH_NODES] * (1.0 - self.fv) + table[i + AZIMUTH_NODES + 1] * self.fv;
+        self.blend([
+            table[i],
+            table[i + 1],
+            table[i + AZIMUTH_NODES],
+            table[i + AZIMUTH_NODES + 1],
+        ])
+    }
+
+    /// The four nodes of the cell (index, +1 in azimuth, +1 in cosine, both) blended.
+    #[inline]
+    fn blend(&self, [a, b, c, d]: [f64; 4]) -> f64 {
+        let lo = a * (1.0 - self.fv) + b * self.fv;
+        let hi = c * (1.0 - self.fv) + d * self.fv;
         lo * (1.0 - self.fu) + hi * self.fu
     }
 }
@@ -401,7 +411,7 @@ impl RefractedSkyLight {
         });
         SkyLightAtDepth {
             depth_m,
-            column,
+            column: Column::Table(column),
             bottom_irradiance: self.irradiance_at_depth(water, depth_m, SkyLightMethod::Table),
         }
     }
@@ -435,14 +445,8 @@ impl RefractedSkyLight {
     /// As [`Self::at_depth`], with every sky patch's part weighted by its multiple-scattering
     /// column factor at its own azimuth relative to the view: the correction depends on that
     /// azimuth, and a ring's patches come from all of them. `corrections[r][c]` is ring r's
-    /// correction for channel c at this depth (`DepthCorrection::column_in`).
-    ///
-    /// The column of channel c at view v is Σ_r b·g_r(μ_v)·Σ_p dE_p·p(γ_pv)·k_r(μ_v, Δφ_pv).
-    /// What does not depend on the channel — the patch's relative azimuth, where it falls in
-    /// the correction's grid, and p(γ) where the channels share a phase function — is found
-    /// once per patch and view for the three channels, and g_r once per view cosine; each
-    /// channel's products and sums are the same, in the same order, as a sum per channel
-    /// would take (the tests keep that sum as the reference and compare bits).
+    /// correction for channel c at this depth (`DepthCorrection::column_in`). The table's
+    /// nodes are summed when a lookup first needs them ([`CorrectedSums::node`]).
     pub fn at_depth_corrected(
         &self,
         water: &WaterOptics,
@@ -454,84 +458,49 @@ impl RefractedSkyLight {
             self.rings.len(),
             "one correction per ring"
         );
-        let b = water.scattering();
+        let phases: [PhaseFunction; 3] = std::array::from_fn(|c| water.phase(c).clone());
         let c_prime = water.qss_attenuation();
-        let phases: [&PhaseFunction; 3] = std::array::from_fn(|c| water.phase(c));
-        let shared = shared_phase(phases);
-        // |d_h| of every patch's direction.
-        let patch_horizontal: Vec<Vec<f64>> = self
+        let rings = self
             .rings
             .iter()
-            .map(|r| {
-                r.patches
+            .zip(corrections)
+            .map(|(r, correction)| {
+                let mut ring = CorrectedRing {
+                    patches: r
+                        .patches
+                        .iter()
+                        .map(|&(d, e)| (d, e, (d.x * d.x + d.y * d.y).sqrt()))
+                        .collect(),
+                    correction: correction.clone(),
+                    paths: Vec::new(),
+                    path_cosines: (0..VIEW_COSINE_NODES)
+                        .map(|row| view_direction(self.sun_azimuth, row * AZIMUTH_NODES).z)
+                        .collect(),
+                    mu_refracted: r.mu_refracted,
+                    c_prime,
+                    depth_m,
+                };
+                ring.paths = ring
+                    .path_cosines
                     .iter()
-                    .map(|(d, _)| (d.x * d.x + d.y * d.y).sqrt())
-                    .collect()
+                    .map(|&mu| ring.paths_at(mu))
+                    .collect();
+                ring
             })
             .collect();
-        let mut column: [Vec<f64>; 3] = std::array::from_fn(|_| Vec::with_capacity(TABLE_LEN));
-        let rings = self.rings.len();
-        let mut paths = vec![[0.0f64; 3]; rings];
-        let mut paths_at = f64::NAN;
-        let mut ring_terms = vec![[0.0f64; 3]; rings];
-        for v in view_directions(self.sun_azimuth) {
-            // The directions come row by row: the same cosine, the same g_r.
-            if v.z.to_bits() != paths_at.to_bits() {
-                for (path, r) in paths.iter_mut().zip(&self.rings) {
-                    *path = std::array::from_fn(|c| {
-                        qss::column_radiance(
-                            1.0,
-                            c_prime.0[c],
-                            1.0,
-                            1.0,
-                            r.mu_refracted,
-                            v.z,
-                            depth_m,
-                        )
-                    });
-                }
-                paths_at = v.z;
-            }
-            let horizontal = (v.x * v.x + v.y * v.y).sqrt();
-            // The view cosine's place in the correction's grid, for every patch.
-            let view_cell = ViewCell::new(v.z, -1.0);
-            for (i, (ring, correction)) in self.rings.iter().zip(corrections).enumerate() {
-                // −0.0: the neutral element of f64's `Sum`, which these sums were.
-                let mut sums = [-0.0f64; 3];
-                for ((d, e), &patch_h) in ring.patches.iter().zip(&patch_horizontal[i]) {
-                    let norm = horizontal * patch_h;
-                    let cos_dphi = if norm > 1e-12 {
-                        ((d.x * v.x + d.y * v.y) / norm).clamp(-1.0, 1.0)
-                    } else {
-                        -1.0
-                    };
-                    let cell = view_cell.at_azimuth(cos_dphi);
-                    let cos_gamma = d.dot(v);
-                    match shared {
-                        Some(phase) => {
-                            let p = phase.value(cos_gamma);
-                            for c in 0..3 {
-                                sums[c] += e.0[c] * p * correction[c].column_in(cell);
-                            }
-                        }
-                        None => {
-                            for c in 0..3 {
-                                sums[c] += e.0[c]
-                                    * phases[c].value(cos_gamma)
-                                    * correction[c].column_in(cell);
-                            }
-                        }
-                    }
-                }
-                ring_terms[i] = std::array::from_fn(|c| b.0[c] * sums[c] * paths[i][c]);
-            }
-            for c in 0..3 {
-                column[c].push(ring_terms.iter().map(|t| t[c]).sum());
-            }
-        }
+        let sums = CorrectedSums {
+            sun_azimuth: self.sun_azimuth,
+            scattering: water.scattering(),
+            shared_phase: shared_phase(phases.each_ref()).is_some(),
+            phases,
+            rings,
+        };
         SkyLightAtDepth {
             depth_m,
-            column,
+            column: Column::OnDemand {
+                sums: Arc::new(sums),
+                nodes: (0..TABLE_LEN).map(|_| OnceLock::new()).collect(),
+            },
             bottom_irradiance: self.irradiance_at_depth(water, depth_m, SkyLightMethod::Table),
         }
     }
@@ -544,16 +513,19 @@ fn shared_phase(phases: [&PhaseFunction; 3]) -> Option<&PhaseFunction> {
 
 /// The tables' view directions (upward, unit), in table order, for the sun's azimuth.
 fn view_directions(sun_azimuth: DVec3) -> Vec<DVec3> {
-    let across = DVec3::new(-sun_azimuth.y, sun_azimuth.x, 0.0);
     (0..TABLE_LEN)
-        .map(|k| {
-            let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
-            let cos_dphi = 1.0 - 2.0 * (k % AZIMUTH_NODES) as f64 / (AZIMUTH_NODES - 1) as f64;
-            let sin_dphi = (1.0 - cos_dphi * cos_dphi).max(0.0).sqrt();
-            let sin_v = (1.0 - mu * mu).max(0.0).sqrt();
-            (sun_azimuth * cos_dphi + across * sin_dphi) * sin_v + DVec3::Z * mu
-        })
+        .map(|k| view_direction(sun_azimuth, k))
         .collect()
+}
+
+/// The view direction of table node `k`.
+fn view_direction(sun_azimuth: DVec3, k: usize) -> DVec3 {
+    let across = DVec3::new(-sun_azimuth.y, sun_azimuth.x, 0.0);
+    let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
+    let cos_dphi = 1.0 - 2.0 * (k % AZIMUTH_NODES) as f64 / (AZIMUTH_NODES - 1) as f64;
+    let sin_dphi = (1.0 - cos_dphi * cos_dphi).max(0.0).sqrt();
+    let sin_v = (1.0 - mu * mu).max(0.0).sqrt();
+    (sun_azimuth * cos_dphi + across * sin_dphi) * sin_v + DVec3::Z * mu
 }
 
 /// The exact sky terms for one fixed depth, collapsed into one table (the frame's constant
@@ -561,14 +533,143 @@ fn view_directions(sun_azimuth: DVec3) -> Vec<DVec3> {
 #[derive(Clone, Debug)]
 pub struct SkyLightAtDepth {
     pub depth_m: f64,
-    column: [Vec<f64>; 3],
+    column: Column,
     pub bottom_irradiance: Rgb,
+}
+
+/// The collapsed column table: every node at once, or each node when a lookup first needs it.
+#[derive(Clone, Debug)]
+enum Column {
+    Table([Vec<f64>; 3]),
+    /// The corrected sum over every patch costs 512 patch terms per node, and a camera sees
+    /// only part of the table: flat water only μ ≥ 0.66 (the Snell cone; 12 of the 33 rows),
+    /// and only the relative azimuths in its field of view. Each node, three channels, is
+    /// summed once, by the first sample whose cell has it as a corner.
+    OnDemand {
+        sums: Arc<CorrectedSums>,
+        nodes: Vec<OnceLock<[f64; 3]>>,
+    },
 }
 
 impl SkyLightAtDepth {
     #[inline]
     pub fn column_radiance(&self, at: TableCoordinates) -> Rgb {
-        Rgb(std::array::from_fn(|c| at.lookup(&self.column[c])))
+        match &self.column {
+            Column::Table(column) => Rgb(std::array::from_fn(|c| at.lookup(&column[c]))),
+            Column::OnDemand { .. } => {
+                let i = at.index;
+                let corners = [
+                    self.node(i),
+                    self.node(i + 1),
+                    self.node(i + AZIMUTH_NODES),
+                    self.node(i + AZIMUTH_NODES + 1),
+                ];
+                Rgb(std::array::from_fn(|c| at.blend(corners.map(|n| n[c]))))
+            }
+        }
+    }
+
+    /// The three channels' column at table node `k`.
+    #[inline]
+    fn node(&self, k: usize) -> [f64; 3] {
+        match &self.column {
+            Column::Table(column) => std::array::from_fn(|c| column[c][k]),
+            Column::OnDemand { sums, nodes } => *nodes[k].get_or_init(|| sums.node(k)),
+        }
+    }
+}
+
+/// What the corrected sky column of one depth is summed from (`at_depth_corrected`).
+#[derive(Debug)]
+struct CorrectedSums {
+    sun_azimuth: DVec3,
+    scattering: Rgb,
+    phases: [PhaseFunction; 3],
+    shared_phase: bool,
+    rings: Vec<CorrectedRing>,
+}
+
+#[derive(Debug)]
+struct CorrectedRing {
+    /// Refracted propagation direction, irradiance below, and |d_h| of each patch.
+    patches: Vec<(DVec3, Rgb, f64)>,
+    /// The ring's correction per channel at this depth.
+    correction: [DepthCorrection; 3],
+    /// g_r per channel at each row's view cosine, and that cosine.
+    paths: Vec<[f64; 3]>,
+    path_cosines: Vec<f64>,
+    mu_refracted: f64,
+    c_prime: Rgb,
+    depth_m: f64,
+}
+
+impl CorrectedSums {
+    /// Σ_r b·g_r(μ_v)·Σ_p dE_p·p(γ_pv)·k_r(μ_v, Δφ_pv) at view node `k`, per channel.
+    ///
+    /// What does not depend on the channel — the patch's relative azimuth, where it falls in
+    /// the correction's grid, and p(γ) where the channels share a phase function — is found
+    /// once per patch for the three channels, and g_r once per view cosine; each channel's
+    /// products and sums are the same, in the same order, as a sum per channel takes (the
+    /// tests keep that sum as the reference and compare bits).
+    fn node(&self, k: usize) -> [f64; 3] {
+        let v = view_direction(self.sun_azimuth, k);
+        let row = k / AZIMUTH_NODES;
+        let horizontal = (v.x * v.x + v.y * v.y).sqrt();
+        // The view cosine's place in the correction's grid, for every patch.
+        let view_cell = ViewCell::new(v.z, -1.0);
+        let b = self.scattering;
+        // −0.0: the neutral element of f64's `Sum`, which these sums were.
+        let mut column = [-0.0f64; 3];
+        for ring in &self.rings {
+            let mut sums = [-0.0f64; 3];
+            for &(d, e, patch_h) in &ring.patches {
+                let norm = horizontal * patch_h;
+                let cos_dphi = if norm > 1e-12 {
+                    ((d.x * v.x + d.y * v.y) / norm).clamp(-1.0, 1.0)
+                } else {
+                    -1.0
+                };
+                let cell = view_cell.at_azimuth(cos_dphi);
+                let cos_gamma = d.dot(v);
+                let terms = sums.iter_mut().zip(e.0).zip(&ring.correction);
+                if self.shared_phase {
+                    let p = self.phases[0].value(cos_gamma);
+                    for ((sum, e), correction) in terms {
+                        *sum += e * p * correction.column_in(cell);
+                    }
+                } else {
+                    for (((sum, e), correction), phase) in terms.zip(&self.phases) {
+                        *sum += e * phase.value(cos_gamma) * correction.column_in(cell);
+                    }
+                }
+            }
+            let paths = if v.z.to_bits() == ring.path_cosines[row].to_bits() {
+                ring.paths[row]
+            } else {
+                ring.paths_at(v.z)
+            };
+            for c in 0..3 {
+                column[c] += b.0[c] * sums[c] * paths[c];
+            }
+        }
+        column
+    }
+}
+
+impl CorrectedRing {
+    /// g_r = column_radiance(1, c′, 1, 1, μ0′_r, μ, z_d) per channel.
+    fn paths_at(&self, mu: f64) -> [f64; 3] {
+        std::array::from_fn(|c| {
+            qss::column_radiance(
+                1.0,
+                self.c_prime.0[c],
+                1.0,
+                1.0,
+                self.mu_refracted,
+                mu,
+                self.depth_m,
+            )
+        })
     }
 }
 
@@ -668,7 +769,10 @@ mod tests {
             // The collapsed table: Σ_r b·T_r·g_r with g_r taken per direction.
             for depth in [1.0, 8.0, f64::INFINITY] {
                 let collapsed = light.at_depth(&water, depth, None);
-                for (c, column) in collapsed.column.iter().enumerate() {
+                let Column::Table(columns) = &collapsed.column else {
+                    panic!("plain QSS collapses the whole table");
+                };
+                for (c, column) in columns.iter().enumerate() {
                     let expected: Vec<f64> = (0..TABLE_LEN)
                         .map(|k| {
                             let mu = (k / AZIMUTH_NODES) as f64 / (VIEW_COSINE_NODES - 1) as f64;
@@ -706,10 +810,27 @@ mod tests {
                     light.tables.get().is_none(),
                     "the corrected sum needs no T_r(v)"
                 );
+                let Column::OnDemand { nodes, .. } = &table.column else {
+                    panic!("the corrected table is summed on demand");
+                };
+                assert!(
+                    nodes.iter().all(|n| n.get().is_none()),
+                    "nothing summed yet"
+                );
+                // One lookup sums its cell's four nodes, and only those.
+                let view = DVec3::new(0.3, -0.2, 0.93).normalize();
+                let at = light.coordinates(view);
+                let looked_up = table.column_radiance(at);
+                let summed: Vec<usize> = (0..TABLE_LEN)
+                    .filter(|&k| nodes[k].get().is_some())
+                    .collect();
+                let i = at.index;
+                assert_eq!(summed, [i, i + 1, i + AZIMUTH_NODES, i + AZIMUTH_NODES + 1]);
                 // As the table was built before: per channel, per view, per ring, a sum over
                 // the patches with the factor looked up afresh for each.
                 let views = view_directions(light.sun_azimuth);
-                for (c, column) in table.column.iter().enumerate() {
+                for (c, looked_up) in looked_up.0.iter().enumerate() {
+                    let column: Vec<f64> = (0..TABLE_LEN).map(|k| table.node(k)[c]).collect();
                     let expected: Vec<f64> = views
                         .iter()
                         .map(|v| {
@@ -733,7 +854,12 @@ mod tests {
                             })
                         })
                         .collect();
-                    assert!(same_bits(column, &expected), "{depth} m, channel {c}");
+                    assert!(same_bits(&column, &expected), "{depth} m, channel {c}");
+                    assert_eq!(
+                        looked_up.to_bits(),
+                        at.lookup(&expected).to_bits(),
+                        "the lookup of the nodes on demand is the table's"
+                    );
                 }
             }
         }

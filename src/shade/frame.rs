@@ -442,11 +442,11 @@ mod tests {
         assert_eq!(lazy.len(), cosines.len());
         let table = MultipleScattering::shipped();
         for (ring, &mu0) in lazy.iter().zip(&cosines) {
-            for c in 0..3 {
+            for (c, lazy) in ring.iter().enumerate() {
                 let eager = table.for_diffuse(m.x.0[c], mu0);
                 for tau in [0.0, 0.3, 2.0, f64::INFINITY] {
                     for mu in [0.5, 0.7, 0.9, 1.0] {
-                        let (a, b) = (ring[c].factors(tau, mu, 0.2), eager.factors(tau, mu, 0.2));
+                        let (a, b) = (lazy.factors(tau, mu, 0.2), eager.factors(tau, mu, 0.2));
                         assert_eq!(a.column.to_bits(), b.column.to_bits());
                         assert_eq!(a.bottom.to_bits(), b.bottom.to_bits());
                     }
