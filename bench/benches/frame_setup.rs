@@ -8,8 +8,10 @@
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
 use aquatint::scene::{Scene, load_scene};
+use aquatint::shade::water::water_radiance;
 use aquatint::shade::{FrameLighting, SpectralLighting};
 use criterion::{Criterion, criterion_group, criterion_main};
+use glam::DVec3;
 use std::path::Path;
 use std::time::Duration;
 
@@ -47,6 +49,18 @@ fn frame_lighting(c: &mut Criterion) {
         s.water.sky_light = method;
         group.bench_function(label, |b| b.iter(|| FrameLighting::new(&s)));
     }
+    // What is built on first use is built by the frame's first samples: a frame and 1024
+    // samples of flat water as a camera sees it (8 m, the lake's depth).
+    let views = views();
+    group.bench_function("lake, then 1024 samples of flat water", |b| {
+        b.iter(|| {
+            let frame = FrameLighting::new(&lake);
+            views
+                .iter()
+                .map(|v| water_radiance(&frame, *v, DVec3::Z, 8.0).0.0[1])
+                .sum::<f64>()
+        })
+    });
     // A depth per sample: no table collapsed for one depth.
     let bay = scene("bay.toml");
     group.bench_function("bay (qss-ms, depth per sample)", |b| {
@@ -58,6 +72,23 @@ fn frame_lighting(c: &mut Criterion) {
         });
     }
     group.finish();
+}
+
+/// 1024 view directions across the lower hemisphere, as a camera sees the water (those of
+/// bench/benches/optics.rs).
+fn views() -> Vec<DVec3> {
+    (0..1024)
+        .map(|k| {
+            let t = (k as f64 + 0.5) / 1024.0;
+            let zenith = (95.0 + 80.0 * t).to_radians();
+            let azimuth = (k as f64 * 2.399_963).rem_euclid(std::f64::consts::TAU);
+            DVec3::new(
+                zenith.sin() * azimuth.sin(),
+                zenith.sin() * azimuth.cos(),
+                zenith.cos(),
+            )
+        })
+        .collect()
 }
 
 criterion_group!(benches, frame_lighting);
