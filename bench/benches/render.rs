@@ -343,7 +343,13 @@ fn tiles(c: &mut Criterion) {
         }
     }
     group.bench_function("frame setup (pre-pass, shadow maps)", |b| {
-        b.iter(|| black_box(setup_frame(&prepared, &settings, Tiling::default()).offsets.len()))
+        b.iter(|| {
+            black_box(
+                setup_frame(&prepared, &settings, Tiling::default())
+                    .offsets
+                    .len(),
+            )
+        })
     });
     for rows in [16, 64, 256] {
         let tiling = Tiling {

@@ -212,16 +212,7 @@ pub fn setup_frame<'a>(
         let per_tile: Vec<TileCensus> = tiles
             .par_iter()
             .map(|rows| {
-                let mut target = RasterTarget::for_rows(width, rows.clone());
-                raster::render_rows_into(
-                    &prepared.geometry,
-                    camera,
-                    offset,
-                    prepared.water.as_ref(),
-                    &triangles_in(&direct_rows, rows),
-                    &mut target,
-                    &|| {},
-                );
+                let mut target = direct_view(prepared, &direct_rows, offset, rows);
                 let water = if wants_census {
                     shade::wave_normals::footprint_census(&target.gbuffer, camera)
                 } else {
@@ -317,6 +308,27 @@ pub fn frame_waves_from_census<'a>(
     }
 }
 
+/// The direct view's G-buffer over the frame rows `rows` at `offset` (no waves, no
+/// bottom): what the pre-pass reads.
+fn direct_view(
+    prepared: &PreparedScene,
+    spans: &[Option<(u32, u32)>],
+    offset: Vec2,
+    rows: &Range<u32>,
+) -> RasterTarget {
+    let mut target = RasterTarget::for_rows(prepared.camera.width(), rows.clone());
+    raster::render_rows_into(
+        &prepared.geometry,
+        &prepared.camera,
+        offset,
+        prepared.water.as_ref(),
+        &triangles_in(spans, rows),
+        &mut target,
+        &|| {},
+    );
+    target
+}
+
 /// The census of the frame's water pixels by footprint, at its first sample offset: what it
 /// plans its near-field grid from (one scan conversion, tile by tile).
 pub fn water_census(prepared: &PreparedScene, settings: &RenderSettings) -> FootprintCensus {
@@ -327,16 +339,7 @@ pub fn water_census(prepared: &PreparedScene, settings: &RenderSettings) -> Foot
     tiles(camera.height(), rows)
         .par_iter()
         .map(|rows| {
-            let mut target = RasterTarget::for_rows(camera.width(), rows.clone());
-            raster::render_rows_into(
-                &prepared.geometry,
-                camera,
-                offset,
-                prepared.water.as_ref(),
-                &triangles_in(&spans, rows),
-                &mut target,
-                &|| {},
-            );
+            let target = direct_view(prepared, &spans, offset, rows);
             shade::wave_normals::footprint_census(&target.gbuffer, camera)
         })
         .collect::<Vec<_>>()
