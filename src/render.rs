@@ -14,10 +14,11 @@ use crate::load::{
 use crate::raster::gbuffer::GBuffer;
 use crate::raster::{self, RasterScene, RasterTarget, WaterPlane};
 use crate::scene::{BathymetrySpec, BottomPath, Scene};
-use crate::shade::wave_jets::PixelWaveJets;
-use crate::shade::{self, FrameLighting, Lighting, SpectralLighting, SunOnWater};
+use crate::shade::{FrameLighting, Lighting, SpectralLighting, SunOnWater};
 use crate::sky::glint::cox_munk_slope_variance;
 use crate::sky::rough_reflection::TESTED_SLOPE_VARIANCE;
+use crate::water_surface;
+use crate::water_surface::wave_jets::PixelWaveJets;
 use crate::waves::filter_bank::FilterBank;
 use crate::waves::frame_waves::FrameWaves;
 use crate::waves::near_field::FootprintCensus;
@@ -602,7 +603,7 @@ pub(crate) fn resolve_water(
     wave_jets: Option<&PixelWaveJets>,
     target: &mut RasterTarget,
 ) {
-    shade::wave_normals::bump_water_normals(
+    water_surface::wave_normals::bump_water_normals(
         &mut target.gbuffer,
         &prepared.camera,
         waves,
@@ -611,7 +612,13 @@ pub(crate) fn resolve_water(
     );
     let bottom = prepared.bathymetry.as_ref().and_then(|b| b.bottom.as_ref());
     let first_hit = |origin: DVec3, direction: DVec3| {
-        bottom.and_then(|b| b.first_hit(origin, direction, shade::bottom_hit::MAX_BOTTOM_PATH_M))
+        bottom.and_then(|b| {
+            b.first_hit(
+                origin,
+                direction,
+                water_surface::bottom_hit::MAX_BOTTOM_PATH_M,
+            )
+        })
     };
     let albedo_at = |plan: glam::DVec2| {
         prepared
@@ -619,11 +626,11 @@ pub(crate) fn resolve_water(
             .as_ref()
             .and_then(|map| map.sample(plan))
     };
-    shade::bottom_hit::trace_bottom_points(
+    water_surface::bottom_hit::trace_bottom_points(
         &mut target.gbuffer,
         &prepared.camera,
         prepared.refractive_index,
-        &shade::bottom_hit::BottomLookup {
+        &water_surface::bottom_hit::BottomLookup {
             first_hit: bottom.is_some().then_some(&first_hit as _),
             albedo_at: prepared
                 .bottom_albedo_map
@@ -673,7 +680,7 @@ pub fn frame_waves<'a>(
 ) -> FrameWaves<'a> {
     let census = match &prepared.wave_census {
         Some(census) => census.clone(),
-        None => shade::wave_normals::footprint_census(gbuffer, &prepared.camera),
+        None => water_surface::wave_normals::footprint_census(gbuffer, &prepared.camera),
     };
     frame::frame_waves_from_census(prepared, settings, &census)
 }

@@ -362,3 +362,40 @@ fn a_depth_map_too_fine_for_the_budget_is_refused_before_it_is_drawn() {
     );
     assert!(!out.exists());
 }
+
+/// Issue #16: the frame is rendered in tiles, so a poster's PNG needs only its tiles' memory
+/// and the 67-Mpixel cap is gone; what a product keeps of the whole frame (an EXR's layers) is
+/// still charged before the render starts, and refused with the flag that raises it.
+#[test]
+fn an_exr_poster_beyond_the_budget_is_refused_before_it_renders() {
+    let dir = scratch("exr-poster");
+    let out = dir.join("poster.exr");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/lake.toml");
+    let result = aquatint()
+        .args([
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ])
+        .args([
+            "--width",
+            "16384",
+            "--height",
+            "16384",
+            "--memory-limit",
+            "2GiB",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("16384 × 16384")
+            && stderr.contains("EXR")
+            && stderr.contains("--memory-limit"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

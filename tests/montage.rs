@@ -7,7 +7,7 @@
 mod common;
 
 use aquatint::composite::mask::polygon_coverage;
-use aquatint::layers::render_layers;
+use aquatint::products::layers::render_layers;
 use aquatint::render::{RenderSettings, prepare};
 use aquatint::scene::load_scene;
 use common::scratch;

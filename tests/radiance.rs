@@ -4,7 +4,7 @@
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
 use aquatint::optics::water::WaterOptics;
-use aquatint::radiance::{RadianceInputs, evaluate};
+use aquatint::products::radiance::{RadianceInputs, evaluate};
 use aquatint::radiometry::Rgb;
 use aquatint::scene::PhaseSpec;
 use std::process::Command;

@@ -10,7 +10,7 @@
 //! heights of 16 and 64 rows and the whole frame, at 1, 2 and 8 threads. The sizes are odd
 //! (the last tile is short) and small, so that 16-row tiles make many seams.
 
-use aquatint::layers::render_layers_tiled;
+use aquatint::products::layers::render_layers_tiled;
 use aquatint::render::frame::Tiling;
 use aquatint::render::{PreparedScene, RenderSettings, prepare, render_tiled};
 use aquatint::scene::load_scene;

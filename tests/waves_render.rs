@@ -89,7 +89,7 @@ fn the_glitter_keeps_its_energy_across_resolutions() {
 #[test]
 fn the_glitter_keeps_its_energy_across_sample_counts() {
     // With several samples per pixel the slope is summed once per pixel and extrapolated
-    // to the samples (shade::wave_jets); the unresolved variance is the pixel's. The sun's
+    // to the samples (water_surface::wave_jets); the unresolved variance is the pixel's. The sun's
     // energy must not move with the sample count either. Measured +0.87 % at 4 and
     // +0.76 % at 16 samples per pixel against 1.
     let one = glitter_energy(320, 180, 1);
@@ -111,7 +111,7 @@ fn the_far_filtered_water_needs_one_sample_per_pixel() {
     // a wave on the normal changes its phase by at most π/2 across a pixel (π/4 once fully
     // resolved), so a single sample per pixel stays near the pixel's mean. What remains is
     // the partly resolved band: measured 1.5 % rms against 64 samples (2.1 % when every
-    // sample summed the waves at its own footprint, before shade::wave_jets; 7.6 % when the
+    // sample summed the waves at its own footprint, before water_surface::wave_jets; 7.6 % when the
     // filter kept waves from two footprints, see waves::footprint). The bound leaves a
     // margin of half the measured value for other seeds and platforms' last bits.
     let scene = parse_scene(
@@ -232,7 +232,7 @@ fn frame_n_of_a_sequence_equals_a_single_render_at_its_time() {
 
 #[test]
 fn per_pixel_jets_give_the_per_sample_normals_to_within_the_expansion() {
-    // Every water sample's normal from its pixel's jet (shade::wave_jets) against the
+    // Every water sample's normal from its pixel's jet (water_surface::wave_jets) against the
     // components summed at the sample itself, over the lake's wind sea at 960 × 540 and an
     // off-centre sample offset. The first-order expansion drops at most 7.7 % of the
     // shortest fully resolved wave's slope (docs/waves.md §6), and the jet takes the pixel
@@ -241,7 +241,7 @@ fn per_pixel_jets_give_the_per_sample_normals_to_within_the_expansion() {
     use aquatint::raster::gbuffer::SurfaceKind;
     use aquatint::raster::{RasterTarget, sample_offsets};
     use aquatint::render::{frame_waves, gbuffer_pass, wave_jets};
-    use aquatint::shade::wave_normals::bump_water_normals;
+    use aquatint::water_surface::wave_normals::bump_water_normals;
     let (scene, settings) = lake_wind_at_960x540(4, 0.0);
     let mut prepared = prepare(&scene, &settings).unwrap();
     // With the direct sums, and with the near field's grid (whose Hessian the jets then
@@ -427,8 +427,8 @@ fn per_pixel_sky_lobes_give_the_per_sample_lobes_to_within_a_bound() {
     use aquatint::raster::gbuffer::SurfaceKind;
     use aquatint::raster::{RasterTarget, sample_offsets};
     use aquatint::render::{frame_waves, gbuffer_pass, wave_jets};
-    use aquatint::shade::wave_normals::bump_water_normals;
     use aquatint::shade::{MeshLight, PixelSkyLobes, SunOnWater, shade_into_with};
+    use aquatint::water_surface::wave_normals::bump_water_normals;
     let (scene, settings) = lake_wind_at_960x540(4, 0.0);
     let prepared = prepare(&scene, &settings).unwrap();
     assert_eq!(prepared.sun_on_water(), SunOnWater::Lobe);

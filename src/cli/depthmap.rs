@@ -5,12 +5,12 @@
 //! of `render` does: the program, the SHA-256 of the scene and the survey files, the grid
 //! and the map's settings.
 
-use aquatint::depthmap::{default_cell_m, default_contour_interval_m, plan_view};
 use aquatint::map::{DEFAULT_LAND_RGB, MapSheet, compose_map};
 use aquatint::output::geotiff::{world_file_path, write_depth_geotiff};
 use aquatint::output::png::write_png;
 use aquatint::output::sidecar::{Program, hash_file, sidecar_path, utc_timestamp};
 use aquatint::output::write_atomically;
+use aquatint::products::depthmap::{default_cell_m, default_contour_interval_m, plan_view};
 use aquatint::render::{frame_lighting, load_bathymetry};
 use aquatint::scene::{Scene, load_scene_with_budget};
 use clap::Args;

@@ -4,7 +4,9 @@ use anyhow::{Context, bail};
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
 use aquatint::optics::water::WaterOptics;
-use aquatint::radiance::{RadianceInputs, RadianceReport, evaluate, evaluate_monte_carlo};
+use aquatint::products::radiance::{
+    RadianceInputs, RadianceReport, evaluate, evaluate_monte_carlo,
+};
 use aquatint::radiometry::Rgb;
 use aquatint::scene::presets::{
     PARTICLE_E_B, PARTICLE_E_F, PhaseSpec, water_preset, water_preset_names,

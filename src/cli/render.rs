@@ -3,9 +3,9 @@
 use super::render_outputs::{
     FrameFormat, PhotoFrame, read_scene_photo, render_and_write_frame, write_page,
 };
-use aquatint::montage::without_proposed;
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
+use aquatint::products::montage::without_proposed;
 use aquatint::render::frame::Tiling;
 use aquatint::render::{
     PreparedScene, RenderOptions, RenderSettings, prepare_with_budget, water_census,
@@ -92,6 +92,21 @@ pub struct RenderArgs {
     #[arg(long, value_name = "ROWS")]
     tile_rows: Option<u32>,
 }
+
+/// What a product keeps of the whole frame (the rest is rendered tile by tile).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum FilmKeeps {
+    Nothing,
+    Layers,
+    Warped,
+}
+
+/// An EXR's frame: the layers' film (68 B), the layers made of it (76 B), and the EXR
+/// encoder's planes of the nine channels (36 B), rounded up.
+const EXR_BYTES_PER_PIXEL: u64 = 192;
+/// A lens with distortion: the undistorted cover's radiance and the warped image's (12 B
+/// each), with its display codes (up to 6 B), rounded up; counted on both images.
+const WARPED_BYTES_PER_PIXEL: u64 = 24;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum SkyReflection {
@@ -263,6 +278,37 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             );
         }
     }
+
+    // What the product keeps of the whole frame, beside the tiles' working memory: nothing
+    // for a PNG streamed through a linear camera; the layers for an EXR; the frame and its
+    // warped copy for a lens with distortion (a montage checked its own at the photo's size).
+    let (cover, out) = (&prepared.camera, &prepared.photo_camera);
+    let kept = match format {
+        OutputFormat::Exr => FilmKeeps::Layers,
+        OutputFormat::Png if photo.is_none() && !out.is_linear() => FilmKeeps::Warped,
+        OutputFormat::Png => FilmKeeps::Nothing,
+    };
+    let pixels = |c: &aquatint::camera::PinholeCamera| u64::from(c.width()) * u64::from(c.height());
+    let kept_bytes = match kept {
+        FilmKeeps::Nothing => 0,
+        FilmKeeps::Layers => pixels(cover) * EXR_BYTES_PER_PIXEL,
+        FilmKeeps::Warped => (pixels(cover) + pixels(out)) * WARPED_BYTES_PER_PIXEL,
+    };
+    budget.charge(
+        || {
+            format!(
+                "{}: the whole {} × {} frame a{} keeps",
+                scene.source.display(),
+                cover.width(),
+                cover.height(),
+                match kept {
+                    FilmKeeps::Layers => "n EXR with its channels",
+                    _ => " lens with distortion",
+                }
+            )
+        },
+        kept_bytes,
+    )?;
 
     let frame_numbers: Vec<(u32, std::path::PathBuf)> = match frames {
         None => vec![(0, args.output.clone())],

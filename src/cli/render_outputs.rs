@@ -3,8 +3,6 @@
 
 use aquatint::budget::MemoryBudget;
 use aquatint::composite::tone::{to_display, to_display_16bit};
-use aquatint::layers::render_layers;
-use aquatint::montage::{MontageInputs, load_montage_inputs, make_montage};
 use aquatint::output::before_after::{BeforeAfter, write_before_after};
 use aquatint::output::exr::write_exr_with_channels;
 use aquatint::output::png::{write_png, write_png16};
@@ -12,6 +10,8 @@ use aquatint::output::png_film::PngFilm;
 use aquatint::output::sidecar::{
     Program, Sidecar, hash_file, sidecar_path, utc_timestamp, write_sidecar,
 };
+use aquatint::products::layers::render_layers;
+use aquatint::products::montage::{MontageInputs, load_montage_inputs, make_montage};
 use aquatint::render::frame::{render_frame, setup_frame};
 use aquatint::render::{PreparedScene, RenderSettings, render};
 use aquatint::scene::Scene;

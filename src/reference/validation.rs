@@ -22,7 +22,7 @@ use super::ReferenceError;
 use crate::optics::model::WaterModel;
 use crate::optics::sky_light::SkyLightMethod;
 use crate::optics::water::WaterOptics;
-use crate::radiance::{RadianceInputs, evaluate, evaluate_monte_carlo_channels};
+use crate::products::radiance::{RadianceInputs, evaluate, evaluate_monte_carlo_channels};
 use crate::radiometry::Rgb;
 use crate::scene::presets::{PARTICLE_E_B, PARTICLE_E_F, PhaseSpec, water_preset};
 use std::time::Instant;

@@ -22,8 +22,9 @@ use super::film::{Film, FilmTile, Pass};
 use super::{PreparedScene, RenderSettings};
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
 use crate::raster::{self, Coverage, RasterTarget, SunShadows, shadow_map::ShadowReceivers};
-use crate::shade::wave_jets::PixelWaveJets;
 use crate::shade::{self, PixelSkyLobes, SunOnWater};
+use crate::water_surface;
+use crate::water_surface::wave_jets::PixelWaveJets;
 use crate::waves::frame_waves::FrameWaves;
 use crate::waves::near_field::{COST_MODEL, FootprintCensus, NearFieldGrid, NearFieldPlan};
 use glam::Vec2;
@@ -50,7 +51,7 @@ pub struct Tiling {
     pub mirror_reach_rows: Option<u32>,
 }
 
-/// The frame's tiles: rows per tile and the tiles' row ranges.
+/// Rows per tile of a frame of `prepared` cut as `tiling` says.
 pub fn tile_rows(prepared: &PreparedScene, tiling: Tiling) -> u32 {
     let reach = reach_rows(prepared, tiling);
     let (width, height) = (prepared.camera.width(), prepared.camera.height());
@@ -209,12 +210,14 @@ pub fn setup_frame<'a>(
     if wants_census || empty_receivers.is_some() {
         let offset = offsets[0];
         let tiles = tiles(height, tile_rows);
-        let per_tile: Vec<TileCensus> = tiles
+        // Censuses join in any order to the same result, so the tiles' are reduced as they
+        // come instead of kept.
+        let all = tiles
             .par_iter()
             .map(|rows| {
                 let mut target = direct_view(prepared, &direct_rows, offset, rows);
                 let water = if wants_census {
-                    shade::wave_normals::footprint_census(&target.gbuffer, camera)
+                    water_surface::wave_normals::footprint_census(&target.gbuffer, camera)
                 } else {
                     FootprintCensus::default()
                 };
@@ -236,13 +239,21 @@ pub fn setup_frame<'a>(
                 });
                 TileCensus { water, receivers }
             })
-            .collect();
-        for tile in &per_tile {
-            census = census.merge(&tile.water);
-            if let (Some(all), Some(r)) = (&mut receivers, &tile.receivers) {
-                all.merge(r);
-            }
-        }
+            .reduce(
+                || TileCensus {
+                    water: FootprintCensus::default(),
+                    receivers: empty_receivers.clone(),
+                },
+                |mut a, b| {
+                    a.water = a.water.merge(&b.water);
+                    if let (Some(x), Some(y)) = (&mut a.receivers, &b.receivers) {
+                        x.merge(y);
+                    }
+                    a
+                },
+            );
+        census = all.water;
+        receivers = all.receivers;
     }
     let shadows = receivers.and_then(|r| {
         SunShadows::from_receivers(&prepared.geometry, &r, shadow_map_resolution(width, height))
@@ -340,7 +351,7 @@ pub fn water_census(prepared: &PreparedScene, settings: &RenderSettings) -> Foot
         .par_iter()
         .map(|rows| {
             let target = direct_view(prepared, &spans, offset, rows);
-            shade::wave_normals::footprint_census(&target.gbuffer, camera)
+            water_surface::wave_normals::footprint_census(&target.gbuffer, camera)
         })
         .collect::<Vec<_>>()
         .iter()
@@ -416,7 +427,7 @@ pub fn render_tile(
         .resize(width as usize * rows.len(), [0.0; 3]);
     let mut mirror_buffers = None;
     // With several samples per pixel, the waves are summed once per pixel, where the first
-    // pass sees water, and extrapolated to the pixel's samples (`shade::wave_jets`).
+    // pass sees water, and extrapolated to the pixel's samples (`water_surface::wave_jets`).
     let use_jets = setup.offsets.len() > 1 && prepared.sun_on_water() != SunOnWater::Mirror;
     let mut wave_jets: Option<PixelWaveJets> = None;
     // Likewise the sky's reflection through the glint lobe, at each jet's centre

@@ -1,16 +1,12 @@
 //! The per-sample integrator: asks optics and sky for the radiance each G-buffer sample sends
 //! toward the camera. Linear RGB, no clamping (the sun's reflection is ~10⁵ × the sky).
 
-pub mod bottom_hit;
 pub mod frame;
 pub mod reflection;
 pub mod sky_lobes;
 pub mod spectral;
 pub mod surface;
 pub mod water;
-pub mod water_spans;
-pub mod wave_jets;
-pub mod wave_normals;
 
 use crate::camera::PinholeCamera;
 use crate::radiometry::{Radiance, Rgb};

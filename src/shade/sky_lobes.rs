@@ -1,6 +1,6 @@
 //! The sky's reflection through the glint lobe (`sky::rough_reflection`), evaluated once per
 //! pixel, at the point where the pixel's centre ray meets the water, with the normal and
-//! the unresolved slope variance of its wave jet there (`shade::wave_jets`), and shared by
+//! the unresolved slope variance of its wave jet there (`water_surface::wave_jets`), and shared by
 //! the pixel's samples.
 //!
 //! Why: the lobe takes eight sky lookups where the mirror takes one, and at 4 samples per
@@ -19,8 +19,8 @@
 //! reflect their own sky, evaluates the lobe per sample.
 
 use super::Lighting;
-use super::water_spans::WaterSpans;
-use super::wave_jets::PixelWaveJets;
+use crate::water_surface::water_spans::WaterSpans;
+use crate::water_surface::wave_jets::PixelWaveJets;
 use rayon::prelude::*;
 
 /// One pixel's reflection through the lobe, per unit of incident radiance (f32, as the

@@ -99,7 +99,7 @@ impl FilterBank {
     }
 
     /// The filtered slope and its derivative in space at the same footprint: the jet from
-    /// which `shade::wave_jets` extrapolates the slope to the samples of one pixel.
+    /// which `water_surface::wave_jets` extrapolates the slope to the samples of one pixel.
     pub fn filtered_jet(&self, footprint_m: f64, position: DVec2, time_s: f64) -> FilteredJet {
         let (slope, hessian) = self.filtered_sum::<true>(footprint_m, position, time_s);
         FilteredJet { slope, hessian }

@@ -51,7 +51,7 @@ pub struct SampleSlope {
 }
 
 /// A frame's per-pixel wave jets, over the water's spans of its first pass (the rows'
-/// stretches from their first water pixel to their last: `shade::water_spans`).
+/// stretches from their first water pixel to their last: `water_surface::water_spans`).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PixelWaveJets {
     spans: WaterSpans,

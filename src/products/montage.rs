@@ -9,8 +9,8 @@ use crate::composite::montage::{
     DisplayMapping, ExposureFit, MontageImage, PhotoPixels, composite_montage, fit_exposure,
 };
 use crate::composite::tone::exposure_scale;
-use crate::layers::LayeredRender;
 use crate::load::photo::{Photo, PhotoError, read_photo, read_photo_header};
+use crate::products::layers::LayeredRender;
 use crate::scene::{MeshRole, Output, PhotoSpec, RegionSpec, Scene};
 use std::path::PathBuf;
 

@@ -1,6 +1,6 @@
 //! The pixels of a frame's first pass that see water, as one span per row (from the row's
 //! first water pixel to its last), for the per-pixel data kept only there: the wave jets
-//! (`shade::wave_jets`) and the sky's lobes (`shade::sky_lobes`).
+//! (`water_surface::wave_jets`) and the sky's lobes (`shade::sky_lobes`).
 //!
 //! Why not one entry per pixel of the image: a frame allocates those arrays afresh, and the
 //! water covers a third of a shore view. Over every pixel, the 1080p lake-wind frame's jets
