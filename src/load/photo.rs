@@ -37,7 +37,7 @@ pub struct PhotoLimits {
 }
 
 impl Default for PhotoLimits {
-    /// 16384 pixels a side and 1 GiB decoded: a 50 MP RGB16 TIFF (300 MB) fits, and so does
+    /// 32768 pixels a side and 1 GiB decoded: a 50 MP RGB16 TIFF (300 MB) fits, and so does
     /// its linear f32 copy (600 MB) beside it.
     fn default() -> Self {
         PhotoLimits {
