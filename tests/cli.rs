@@ -399,3 +399,32 @@ fn an_exr_poster_beyond_the_budget_is_refused_before_it_renders() {
     assert!(!out.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--explain` says how the frame is cut and what its setup does.
+#[test]
+fn explain_describes_the_tiled_frame() {
+    let dir = scratch("explain-frame");
+    let out = dir.join("lake.png");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/lake.toml");
+    let result = aquatint()
+        .args([
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ])
+        .args(["--width", "200", "--height", "120", "--samples", "1"])
+        .args(["--explain", "--tile-rows", "32", "--threads", "2"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(result.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("4 tiles of 32 rows")
+            && stderr.contains("on 2 threads")
+            && stderr.contains("mirrored view reaches 1 row beyond it")
+            && stderr.contains("a pre-pass fits the shadow maps"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

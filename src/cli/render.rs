@@ -5,7 +5,9 @@ use super::render_outputs::{
 };
 use aquatint::optics::model::WaterModel;
 use aquatint::optics::sky_light::SkyLightMethod;
+use aquatint::products::layers::LayersFilm;
 use aquatint::products::montage::without_proposed;
+use aquatint::render::film::HdrFilm;
 use aquatint::render::frame::Tiling;
 use aquatint::render::{
     PreparedScene, RenderOptions, RenderSettings, prepare_with_budget, water_census,
@@ -104,9 +106,11 @@ enum FilmKeeps {
 /// An EXR's frame: the layers' film (68 B), the layers made of it (76 B), and the EXR
 /// encoder's planes of the nine channels (36 B), rounded up.
 const EXR_BYTES_PER_PIXEL: u64 = 192;
+const _: () = assert!(LayersFilm::BYTES_PER_PIXEL + 76 + 36 <= EXR_BYTES_PER_PIXEL);
 /// A lens with distortion: the undistorted cover's radiance and the warped image's (12 B
 /// each), with its display codes (up to 6 B), rounded up; counted on both images.
 const WARPED_BYTES_PER_PIXEL: u64 = 24;
+const _: () = assert!(HdrFilm::BYTES_PER_PIXEL + 6 <= WARPED_BYTES_PER_PIXEL);
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum SkyReflection {
@@ -277,6 +281,10 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
                 pool.install(|| near_field_note(&prepared, &settings))
             );
         }
+        eprintln!(
+            "note: {}",
+            aquatint::render::frame::describe(&prepared, pool.current_num_threads())
+        );
     }
 
     // What the product keeps of the whole frame, beside the tiles' working memory: nothing

@@ -79,6 +79,10 @@ impl LayersFilm {
     }
 }
 
+// A frame's tiles are charged 68 bytes per sample for the film's tile
+// (`render::frame::TILE_BYTES_PER_SAMPLE`).
+const _: () = assert!(LayersFilm::BYTES_PER_PIXEL <= 68);
+
 impl Film for LayersFilm {
     type Tile = LayersTile;
     type Error = std::convert::Infallible;

@@ -72,8 +72,12 @@ pub fn tile_rows(prepared: &PreparedScene, tiling: Tiling) -> u32 {
 /// (88), the radiance (12), the wave jets and sky lobes over the water's spans (64 at most),
 /// and the film's tile (the montage layers': 68), rounded up.
 pub const TILE_BYTES_PER_SAMPLE: u64 = 256;
+const _: () =
+    assert!(RasterTarget::BYTES_PER_SAMPLE as u64 + 12 + 64 + 68 <= TILE_BYTES_PER_SAMPLE);
 /// Bytes per sample of a tile's mirrored view: its raster buffers and coverage bit.
 pub const MIRROR_BYTES_PER_SAMPLE: u64 = 96;
+// The raster buffers and, rounded up, the coverage bit.
+const _: () = assert!((RasterTarget::BYTES_PER_SAMPLE as u64) < MIRROR_BYTES_PER_SAMPLE);
 
 /// The working memory of a frame of `prepared` on `threads` threads: the tiles in flight
 /// with their mirrored views (the pre-pass needs less), the shadow maps at their largest,
@@ -100,6 +104,43 @@ pub fn working_bytes(prepared: &PreparedScene, threads: usize) -> u64 {
         * (prepared.geometry.triangles.len()
             + prepared.mirrored.as_ref().map_or(0, |m| m.triangles.len())) as u64;
     tiles_in_flight * per_tile + shadows + triangles
+}
+
+/// How a frame of `prepared` is cut and what its setup does, for `render --explain`.
+pub fn describe(prepared: &PreparedScene, threads: usize) -> String {
+    let height = prepared.camera.height();
+    let rows = tile_rows(prepared, prepared.tiling);
+    let reach = reach_rows(prepared, prepared.tiling);
+    let count = |n: u32, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+    let mut parts = vec![format!(
+        "the frame is rendered in {} of {} ({} MiB of working memory on {})",
+        count(height.div_ceil(rows), "tile"),
+        count(rows, "row"),
+        working_bytes(prepared, threads).div_ceil(1 << 20),
+        count(threads as u32, "thread")
+    )];
+    parts.push(match (&prepared.mirrored, reach) {
+        (None, _) => "no mirrored view".to_owned(),
+        (Some(_), r) if r >= height => {
+            "the mirrored view spans the frame (the waves' steepest tilt can turn a \
+             reflection by the image's height)"
+                .to_owned()
+        }
+        (Some(_), r) => format!(
+            "each tile's mirrored view reaches {} beyond it",
+            count(r, "row")
+        ),
+    });
+    let shadows = prepared.shadow_sun.is_some();
+    let census =
+        prepared.near_field_grid && !prepared.waves.is_empty() && prepared.wave_census.is_none();
+    parts.push(match (shadows, census) {
+        (false, false) => "no pre-pass (no shadow maps to fit, no wave grid to plan)".to_owned(),
+        (true, false) => "a pre-pass fits the shadow maps".to_owned(),
+        (false, true) => "a pre-pass plans the wave grid".to_owned(),
+        (true, true) => "a pre-pass fits the shadow maps and plans the wave grid".to_owned(),
+    });
+    parts.join("; ")
 }
 
 /// The row ranges of the tiles of `rows` rows each.
