@@ -24,6 +24,8 @@ pub mod raster;
 pub mod reference;
 pub mod render;
 pub mod scene;
+#[cfg(test)]
+mod scratch_dir;
 pub mod shade;
 pub mod sky;
 pub mod srgb;

@@ -277,28 +277,10 @@ fn file_kind(metadata: &std::fs::Metadata) -> &'static str {
 mod tests {
     use super::*;
 
-    /// A scratch folder removed when dropped, also when an assertion fails.
-    struct TempDir(PathBuf);
+    use crate::scratch_dir::ScratchDir;
 
-    impl Drop for TempDir {
-        fn drop(&mut self) {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-
-    impl std::ops::Deref for TempDir {
-        type Target = Path;
-        fn deref(&self) -> &Path {
-            &self.0
-        }
-    }
-
-    fn temp_dir(name: &str) -> TempDir {
-        let dir =
-            std::env::temp_dir().join(format!("aquatint-paths-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        TempDir(dir)
+    fn temp_dir(name: &str) -> ScratchDir {
+        ScratchDir::new("paths", name)
     }
 
     #[test]

@@ -364,27 +364,10 @@ mod tests {
     use image::ImageEncoder;
     use rand::{RngExt, SeedableRng};
 
-    /// A scratch folder removed when dropped, also when an assertion fails.
-    struct TempDir(PathBuf);
+    use crate::scratch_dir::ScratchDir;
 
-    impl Drop for TempDir {
-        fn drop(&mut self) {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-
-    impl std::ops::Deref for TempDir {
-        type Target = Path;
-        fn deref(&self) -> &Path {
-            &self.0
-        }
-    }
-
-    fn temp_dir(name: &str) -> TempDir {
-        let dir = std::env::temp_dir().join(format!("aquatint-png-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        TempDir(dir)
+    fn temp_dir(name: &str) -> ScratchDir {
+        ScratchDir::new("png", name)
     }
 
     /// The names in `dir`, sorted: what a failed or abandoned write must not add to.
