@@ -20,8 +20,10 @@ use crate::sky::rough_reflection::TESTED_SLOPE_VARIANCE;
 use crate::water_surface;
 use crate::water_surface::wave_jets::PixelWaveJets;
 use crate::waves::filter_bank::FilterBank;
+use crate::waves::footprint::mean_square_slope;
 use crate::waves::frame_waves::FrameWaves;
 use crate::waves::near_field::FootprintCensus;
+use crate::waves::slope_density::UnresolvedSlopeDensity;
 use crate::waves::spectrum::{WindError, wind_speed_at_height, wind_waves};
 use crate::waves::stokes::{StokesWave, WaveError};
 use glam::{DVec3, Vec2, Vec3};
@@ -356,6 +358,31 @@ pub fn prepare_with_budget(
         );
     }
     let mut lighting = frame_lighting(scene)?;
+    // The whole surface's mean-square slope: every explicit harmonic's, and the wind's
+    // (Cox–Munk's total, or its components' where they alone exceed it, docs/waves.md §5).
+    let explicit_variance: f64 = waves[..scene.waves.len()]
+        .iter()
+        .map(mean_square_slope)
+        .sum();
+    let wind_components: f64 = waves[scene.waves.len()..]
+        .iter()
+        .map(mean_square_slope)
+        .sum();
+    let total_slope_variance = explicit_variance
+        + wind_slope_variance.map_or(wind_components, |cm| cm.max(wind_components));
+    if total_slope_variance > 0.0 {
+        lighting.set_total_slope_variance(total_slope_variance);
+    }
+    if let Some(density) = UnresolvedSlopeDensity::new(&waves[..scene.waves.len()]) {
+        lighting.add_note(format!(
+            "the explicit waves' unresolved slopes: their exact density (not a Gaussian), \
+             tabulated for footprints of {:.3}–{:.3} m ({:.1} MB)",
+            density.first_footprint_m(),
+            density.last_footprint_m(),
+            density.bytes() as f64 / 1e6
+        ));
+        lighting.set_explicit_slopes(std::sync::Arc::new(density));
+    }
     let level_render = (scene.water.level_m - camera.position_site().z) as f32;
     let has_water = bathymetry
         .as_ref()

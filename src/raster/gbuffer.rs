@@ -62,6 +62,9 @@ pub struct GSample {
     /// Mean-square slope of the waves the sample's footprint does not resolve (water samples
     /// of a scene with waves; 0 otherwise).
     pub slope_variance: f32,
+    /// The footprint [m] the slope variance was split at (`water_surface::wave_normals`), for
+    /// the glint's density of the explicit waves' unresolved slopes (`waves::slope_density`).
+    pub footprint_m: f32,
 }
 
 impl GSample {
@@ -79,6 +82,7 @@ impl GSample {
         triangle: u32::MAX,
         water_depth_m: 0.0,
         slope_variance: 0.0,
+        footprint_m: 0.0,
     };
 }
 
@@ -143,6 +147,7 @@ fn resolve_sample(v: &VisSample, scene: &RasterScene) -> GSample {
             triangle: v.source,
             water_depth_m: (d[i0] * b.x + d[i1] * b.y + d[i2] * b.z).max(0.0),
             slope_variance: 0.0,
+            footprint_m: 0.0,
         };
     }
     let mut face_normal = (scene.positions[i1] - scene.positions[i0])
@@ -182,5 +187,6 @@ fn resolve_sample(v: &VisSample, scene: &RasterScene) -> GSample {
         triangle: v.source,
         water_depth_m: 0.0,
         slope_variance: 0.0,
+        footprint_m: 0.0,
     }
 }

@@ -56,6 +56,7 @@ pub fn fill_water(
                         triangle: u32::MAX,
                         water_depth_m: water.depth_m,
                         slope_variance: 0.0,
+                        footprint_m: 0.0,
                     };
                 }
             }

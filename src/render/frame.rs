@@ -357,6 +357,7 @@ pub fn frame_waves_from_census<'a>(
         wind: &prepared.wind_bank,
         near_field,
         time_s: settings.time_s,
+        samples_per_pixel: settings.samples_per_pixel.max(1),
     }
 }
 

@@ -212,6 +212,15 @@ pub struct FrameLighting {
     /// The multiple-scattering correction reduced for this water and sun, when the model
     /// asks for it and its calibration covers the water.
     pub multiple_scattering: Option<FrameMultipleScattering>,
+    /// The density of the explicit waves' unresolved slopes, for the glint lobe, when the
+    /// scene has `[[waves]]` (`waves::slope_density`; set by the render's preparation).
+    pub explicit_slopes:
+        Option<std::sync::Arc<crate::waves::slope_density::UnresolvedSlopeDensity>>,
+    /// The whole wave field's mean-square slope, resolved or not (the same at every
+    /// footprint): the masking and shadowing of the sun's glint are the whole surface's,
+    /// however its slopes are split between the bumped normal and the lobe
+    /// (`shade::water::glint_radiance`). None for still water.
+    pub total_slope_variance: Option<f64>,
     /// Terms the frame skips, and why (reported with `--explain`).
     pub notes: Vec<String>,
 }
@@ -374,6 +383,8 @@ impl FrameLighting {
             model,
             sky_method,
             multiple_scattering,
+            explicit_slopes: None,
+            total_slope_variance: None,
             notes,
         }
     }

@@ -152,6 +152,33 @@ impl Lighting {
         }
     }
 
+    /// Gives every frame the density of the explicit waves' unresolved slopes.
+    pub fn set_explicit_slopes(
+        &mut self,
+        density: std::sync::Arc<crate::waves::slope_density::UnresolvedSlopeDensity>,
+    ) {
+        match self {
+            Lighting::Rgb(f) => f.explicit_slopes = Some(density),
+            Lighting::Spectral(s) => {
+                for f in s.frames_mut() {
+                    f.explicit_slopes = Some(density.clone());
+                }
+            }
+        }
+    }
+
+    /// Gives every frame the whole wave field's mean-square slope.
+    pub fn set_total_slope_variance(&mut self, variance: f64) {
+        match self {
+            Lighting::Rgb(f) => f.total_slope_variance = Some(variance),
+            Lighting::Spectral(s) => {
+                for f in s.frames_mut() {
+                    f.total_slope_variance = Some(variance);
+                }
+            }
+        }
+    }
+
     /// Adds a note on a term the frame skips.
     pub fn add_note(&mut self, note: String) {
         match self {
@@ -296,9 +323,11 @@ pub fn shade_into_with(
                             SunOnWater::Mirror => water::SunReflection::Mirror,
                             SunOnWater::Glint => water::SunReflection::Glint {
                                 slope_variance: g.slope_variance as f64,
+                                footprint_m: g.footprint_m as f64,
                             },
                             SunOnWater::Lobe => water::SunReflection::Lobe {
                                 slope_variance: g.slope_variance as f64,
+                                footprint_m: g.footprint_m as f64,
                                 pixel_lobe: sky_lobes.and_then(|l| l.get(x as u32, y as u32)),
                             },
                         };

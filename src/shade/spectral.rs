@@ -170,6 +170,11 @@ impl SpectralLighting {
         self.groups[0].frame.notes.push(note);
     }
 
+    /// Every band group's frame.
+    pub fn frames_mut(&mut self) -> impl Iterator<Item = &mut FrameLighting> {
+        self.groups.iter_mut().map(|g| &mut g.frame)
+    }
+
     /// The first band group's frame: the sun's and the sky's geometry are every group's.
     pub fn first_frame(&self) -> &FrameLighting {
         &self.groups[0].frame

@@ -9,6 +9,7 @@ use crate::optics::{bottom, fresnel, paper, qss};
 use crate::radiometry::{Radiance, Rgb};
 use crate::sky::rough_reflection::{RoughReflection, rough_reflection};
 use crate::transfer::correction::{Factors, ViewCell};
+use crate::waves::slope_density::LobeDensity;
 use glam::DVec3;
 
 /// The terms of eq. 10 for one view of the water, kept apart for reports.
@@ -48,13 +49,17 @@ pub enum SunReflection {
     /// (`sky::glint`). The sun's disk joins the lobe as its own slope variance
     /// ([`sun_disk_slope_variance`]), so a lobe narrower than the disk still carries the
     /// disk's energy and no sample can miss the sun between pixels.
-    Glint { slope_variance: f64 },
+    Glint {
+        slope_variance: f64,
+        footprint_m: f64,
+    },
     /// As `Glint`, and the sky (or a mesh seen in the reflection) reflected through the same
     /// lobe, without the sun's disk (`sky::rough_reflection`); the light from inside the
     /// water leaves through the facets the camera sees. `pixel_lobe`: the pixel's lobe, taken once
     /// at its centre (`shade::sky_lobes`); without it the sample evaluates its own.
     Lobe {
         slope_variance: f64,
+        footprint_m: f64,
         pixel_lobe: Option<SkyThroughLobe>,
     },
 }
@@ -263,6 +268,7 @@ fn glint_radiance(
     view: DVec3,
     normal: DVec3,
     slope_variance: f64,
+    footprint_m: f64,
 ) -> Radiance {
     let to_sun = frame.sun.direction();
     if !frame.sun.is_above_horizon() {
@@ -274,8 +280,20 @@ fn glint_radiance(
     let half = to_sun - view;
     let along = half.dot(normal);
     let cos_facet_view = (-view).dot(half) / half.length().max(1e-12);
-    let variance = slope_variance.max(0.0) + sun_disk_slope_variance(cos_facet_view);
-    if along <= 0.0 || half.length_squared() - along * along > 60.0 * variance * along * along {
+    let disk = sun_disk_slope_variance(cos_facet_view);
+    let variance = slope_variance.max(0.0) + disk;
+    // The explicit waves' unresolved slopes have their own, bounded density; the rest (the
+    // wind's, the disk's) stays Gaussian (waves::slope_density).
+    let explicit = frame.explicit_slopes.as_deref().map(|table| {
+        let own = table.unresolved_variance(footprint_m);
+        (table, (slope_variance - own).max(0.0) + disk)
+    });
+    let reach2 = match explicit {
+        Some((table, gaussian)) => (table.reach() + 6.0 * gaussian.sqrt()).powi(2),
+        None => 0.0,
+    };
+    let tan2 = (half.length_squared() - along * along) / (along * along).max(1e-300);
+    if along <= 0.0 || tan2 > (60.0 * variance).max(reach2) {
         return Radiance::ZERO;
     }
     let Ok(brdf) = crate::sky::glint::GlintBrdf::new(variance, frame.water.refractive_index())
@@ -294,8 +312,43 @@ fn glint_radiance(
     let bitangent = DVec3::new(b, sign + normal.y * normal.y * a, -normal.y);
     let local = |d: DVec3| DVec3::new(d.dot(tangent), d.dot(bitangent), d.dot(normal));
     let (incoming, outgoing) = (local(to_sun), local(-view));
-    let value = brdf.value(incoming, outgoing) * incoming.z.max(0.0);
+    let value = match explicit {
+        None => brdf.value(incoming, outgoing),
+        Some((table, gaussian)) => brdf.value_with_slope_density(incoming, outgoing, |slope| {
+            match table.lobe_density(footprint_m, gaussian, slope) {
+                LobeDensity::Tabulated { density, .. } => density,
+                LobeDensity::Gaussian { variance } => {
+                    (-slope.length_squared() / variance).exp() / (std::f64::consts::PI * variance)
+                }
+            }
+        }),
+    } * incoming.z.max(0.0)
+        * resolved_masking(frame, to_sun.z, -view.z, variance);
     Radiance(frame.sun.normal_irradiance().rgb()) * value
+}
+
+/// The masking and shadowing the lobe's own Smith factors (of its unresolved `variance`)
+/// leave out: those of the slopes the bumped normal resolves. A resolved facet is a point on
+/// the flat plane, seen and lit whatever the waves in front of it; the whole surface's
+/// G1(μ; σ²_total), split as G1(σ²_total)/G1(σ²_lobe) here and G1(σ²_lobe) in the lobe, is
+/// the same at every footprint, so the glint's masking no longer changes with the
+/// resolution (the cosines are the vertical's, where the lobe's are the bumped normal's: the
+/// split is exact for flat resolved water and to first order in its slope otherwise).
+fn resolved_masking(frame: &FrameLighting, mu_sun: f64, mu_view: f64, variance: f64) -> f64 {
+    let Some(total) = frame.total_slope_variance else {
+        return 1.0;
+    };
+    let lobe = variance.max(1e-12);
+    let total = (total + SUN_DISK_SLOPE_VARIANCE).max(lobe);
+    if total <= lobe {
+        return 1.0;
+    }
+    let g = crate::sky::glint::smith_masking;
+    let ratio = |mu: f64| {
+        let own = g(mu, lobe);
+        if own > 0.0 { g(mu, total) / own } else { 0.0 }
+    };
+    ratio(mu_sun) * ratio(mu_view)
 }
 
 fn corrected_terms(
@@ -324,10 +377,15 @@ fn corrected_terms(
         },
         reflected_sun: match sun {
             SunReflection::Mirror => frame.sun.disk_radiance(mirror) * reflectance,
-            SunReflection::Glint { slope_variance }
-            | SunReflection::Lobe { slope_variance, .. } => {
-                glint_radiance(frame, view, normal, slope_variance)
+            SunReflection::Glint {
+                slope_variance,
+                footprint_m,
             }
+            | SunReflection::Lobe {
+                slope_variance,
+                footprint_m,
+                ..
+            } => glint_radiance(frame, view, normal, slope_variance, footprint_m),
         } * sun_visibility,
         ..Default::default()
     };

@@ -77,14 +77,31 @@ impl GlintBrdf {
     /// f(ω_i, ω_o) in sr⁻¹, for unit directions pointing away from the surface (z up); zero
     /// when either is below the horizon.
     pub fn value(&self, incoming: DVec3, outgoing: DVec3) -> f64 {
+        self.value_with_slope_density(incoming, outgoing, |slope| {
+            (-slope.length_squared() / self.slope_variance).exp() / (PI * self.slope_variance)
+        })
+    }
+
+    /// As [`Self::value`] with the facets' slopes distributed as `slope_density` (a density
+    /// over slopes (z_x, z_y), given the slope of the facet h = (−z_x, −z_y, 1)/‖·‖ that
+    /// mirrors ω_i into ω_o): D(h) = P(z)/cos⁴β. The masking keeps Smith's Gaussian form of
+    /// this BRDF's slope variance.
+    pub fn value_with_slope_density(
+        &self,
+        incoming: DVec3,
+        outgoing: DVec3,
+        slope_density: impl FnOnce(glam::DVec2) -> f64,
+    ) -> f64 {
         let (mu_i, mu_o) = (incoming.z, outgoing.z);
         if mu_i <= 0.0 || mu_o <= 0.0 {
             return 0.0;
         }
         let half = (incoming + outgoing).normalize();
         let cos_facet = incoming.dot(half);
-        fresnel::reflectance(cos_facet, self.refractive_index)
-            * self.normal_distribution(half.z)
+        let cos2 = half.z * half.z;
+        let slope = glam::DVec2::new(-half.x, -half.y) / half.z;
+        fresnel::reflectance(cos_facet, self.refractive_index) * slope_density(slope)
+            / (cos2 * cos2)
             * self.smith_masking(mu_i)
             * self.smith_masking(mu_o)
             / (4.0 * mu_i * mu_o)

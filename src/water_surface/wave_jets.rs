@@ -17,7 +17,9 @@
 //! (docs/performance.md).
 
 use super::water_spans::WaterSpans;
-use super::wave_normals::{bumped_normal, footprint_m, unresolved_slope_variance};
+use super::wave_normals::{
+    bumped_normal, footprint_m, footprint_spread, unresolved_slope_variance,
+};
 use crate::camera::PinholeCamera;
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
 use crate::waves::frame_waves::FrameWaves;
@@ -48,6 +50,10 @@ const _: () = assert!(std::mem::size_of::<WaveJet>() == 36);
 pub struct SampleSlope {
     pub gradient: DVec2,
     pub slope_variance: f64,
+    /// The footprint [m] the variance was split at.
+    pub footprint_m: f64,
+    /// ∇∇η of the resolved slope there: xx, xy, yy [m⁻¹].
+    pub hessian: [f64; 3],
 }
 
 /// A frame's per-pixel wave jets, over the water's spans of its first pass (the rows'
@@ -56,6 +62,10 @@ pub struct SampleSlope {
 pub struct PixelWaveJets {
     spans: WaterSpans,
     jets: Vec<WaveJet>,
+    /// The water plane's height in render coordinates and the focal length [px]: what
+    /// gives a jet's footprint back from its centre.
+    level_render: f64,
+    focal_px: f64,
 }
 
 impl PixelWaveJets {
@@ -105,7 +115,12 @@ impl PixelWaveJets {
                 };
             }
         });
-        PixelWaveJets { spans, jets }
+        PixelWaveJets {
+            spans,
+            jets,
+            level_render,
+            focal_px,
+        }
     }
 
     /// Jet `index`'s (in the spans' dense order) expansion point (render coordinates, the
@@ -118,7 +133,10 @@ impl PixelWaveJets {
         // too would make the frame's jets a third larger (48 bytes a pixel, not 36), and they
         // are read by every pass.
         let normal = bumped_normal(jet.slope.as_dvec2(), point);
-        Some((point, normal, jet.slope_variance as f64))
+        // The pixel's one sky lobe stands for the whole pixel: its slopes spread over all of
+        // its footprint.
+        let spread = footprint_spread(jet.hessian.map(f64::from), point, self.focal_px, 1);
+        Some((point, normal, jet.slope_variance as f64 + spread))
     }
 
     /// The pixels the jets are kept for.
@@ -142,9 +160,12 @@ impl PixelWaveJets {
         let d = plan - jet.centre;
         let [xx, xy, yy] = jet.hessian;
         let gradient = jet.slope + Vec2::new(xx * d.x + xy * d.y, xy * d.x + yy * d.y);
+        let centre = DVec3::new(jet.centre.x as f64, jet.centre.y as f64, self.level_render);
         Some(SampleSlope {
             gradient: gradient.as_dvec2(),
             slope_variance: jet.slope_variance as f64,
+            footprint_m: footprint_m(centre, self.focal_px),
+            hessian: [xx, xy, yy].map(f64::from),
         })
     }
 }

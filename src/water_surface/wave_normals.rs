@@ -77,7 +77,7 @@ pub fn bump_water_normals(
                     let footprint = footprint_m(position, focal_px);
                     let site = camera_site + position;
                     let plan = DVec2::new(site.x, site.y);
-                    let slopes = waves.filtered_slopes(footprint, plan);
+                    let slopes = waves.filtered_jet(footprint, plan);
                     SampleSlope {
                         gradient: slopes.swell.gradient + slopes.sea.gradient,
                         slope_variance: unresolved_slope_variance(
@@ -85,10 +85,15 @@ pub fn bump_water_normals(
                             &slopes.sea,
                             wind_slope_variance,
                         ),
+                        footprint_m: footprint,
+                        hessian: [slopes.hessian.xx, slopes.hessian.xy, slopes.hessian.yy],
                     }
                 });
+                let spread =
+                    footprint_spread(slope.hessian, position, focal_px, waves.samples_per_pixel);
                 g.normal = bumped_normal(slope.gradient, position).as_vec3();
-                g.slope_variance = slope.slope_variance as f32;
+                g.slope_variance = (slope.slope_variance + spread) as f32;
+                g.footprint_m = slope.footprint_m as f32;
             }
         });
 }
@@ -106,6 +111,40 @@ pub fn unresolved_slope_variance(
         None => sea.variances.unresolved,
     };
     swell.variances.unresolved + wind_unresolved
+}
+
+/// The mean-square spread of the resolved slope over a sample's share of its pixel's
+/// footprint: what a point sample of the bumped normal misses. Over the share, the slope
+/// moves by H·δ (H = ∇∇η of the resolved waves, δ the offset from the sample), δ uniform over
+/// a cell of the footprint's 1/N (N samples per pixel): d/(f μ_v √N) along the view and
+/// d/(f √N) across it, of variance length²/12 per axis. The slopes' covariance is H Σ_δ H;
+/// its trace joins the glint lobe's Gaussian. Without it the sun's reflection in resolved
+/// waves is the disk's narrow lobe at one point a sample, tiny glints the samples hit or miss
+/// — noise at every resolution, its mean right, its picture not (issue #18). This is the
+/// curvature filtering of normal maps (Kaplanyan et al. 2016, "Filtering distributions of
+/// normals for shading antialiasing"), from the waves' exact Hessian.
+pub fn footprint_spread(
+    hessian: [f64; 3],
+    position: DVec3,
+    focal_px: f64,
+    samples_per_pixel: u32,
+) -> f64 {
+    let distance = position.length();
+    let plan = DVec2::new(position.x, position.y);
+    if !(distance > 0.0 && focal_px > 0.0) || plan.length_squared() == 0.0 {
+        return 0.0;
+    }
+    let mu = (position.z.abs() / distance).max(MIN_FOOTPRINT_COSINE);
+    let along = plan.normalize();
+    let across = DVec2::new(-along.y, along.x);
+    let share = f64::from(samples_per_pixel.max(1));
+    let (length_along, length_across) = (distance / (focal_px * mu), distance / focal_px);
+    let [xx, xy, yy] = hessian;
+    let times = |d: DVec2| DVec2::new(xx * d.x + xy * d.y, xy * d.x + yy * d.y);
+    let spread = (length_along * length_along * times(along).length_squared()
+        + length_across * length_across * times(across).length_squared())
+        / (12.0 * share);
+    if spread.is_finite() { spread } else { 0.0 }
 }
 
 /// The unit normal of the water tilted by `slope`, seen from the camera at the origin from

@@ -13,6 +13,9 @@ pub struct FrameWaves<'a> {
     /// The near field's baked large waves, when the frame has them.
     pub near_field: Option<NearFieldGrid>,
     pub time_s: f64,
+    /// Samples per pixel: each sample stands for this share of its pixel's footprint, over
+    /// which its resolved slopes spread (`water_surface::wave_normals::footprint_spread`).
+    pub samples_per_pixel: u32,
 }
 
 impl FrameWaves<'_> {

@@ -11,6 +11,7 @@ pub mod filter_bank;
 pub mod footprint;
 pub mod frame_waves;
 pub mod near_field;
+pub mod slope_density;
 pub mod spectrum;
 pub mod spline;
 pub mod stokes;

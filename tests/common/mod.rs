@@ -3,13 +3,29 @@
 use aquatint::composite::HdrImage;
 use aquatint::raster::gbuffer::SurfaceKind;
 use aquatint::raster::{render_gbuffer, sample_offsets};
-use aquatint::render::{RenderSettings, prepare, render};
+use aquatint::render::{RenderOptions, RenderSettings, prepare, prepare_with_budget, render};
 use aquatint::scene::Scene;
 
 /// The linear image and, per pixel, whether the pixel centre sees water.
 #[allow(dead_code)] // not every test file that includes this module uses each helper
 pub fn render_with_water_mask(scene: &Scene, settings: &RenderSettings) -> (HdrImage, Vec<bool>) {
-    let prepared = prepare(scene, settings).unwrap();
+    render_with_water_mask_and_options(scene, settings, &RenderOptions::default())
+}
+
+/// As [`render_with_water_mask`], prepared with `options`.
+#[allow(dead_code)]
+pub fn render_with_water_mask_and_options(
+    scene: &Scene,
+    settings: &RenderSettings,
+    options: &RenderOptions,
+) -> (HdrImage, Vec<bool>) {
+    let prepared = prepare_with_budget(
+        scene,
+        settings,
+        options,
+        &aquatint::budget::MemoryBudget::for_machine(),
+    )
+    .unwrap();
     let image = render(&prepared, settings, &|| {});
     let gbuffer = render_gbuffer(
         &prepared.geometry,

@@ -1,0 +1,271 @@
+//! The same picture at every resolution (issue #18): a render at W×H×N samples, one at
+//! 2W×2H×N/4 and one at 4W×4H×N/16, each averaged down to W×H, agree on the water — the mean
+//! water radiance within 1 %, and 95 % of 16 × 16-pixel blocks within 5 % — for every shipped
+//! scene with waves and for a low sun ahead of few explicit Stokes waves, the case a Gaussian
+//! glint lobe gets wrong (the slopes of few sinusoids are bounded, docs/waves.md §5).
+//!
+//! Every render here has the same samples per area of the image, so what could differ is only
+//! what the footprint filter hands from the bumped normal to the glint lobe.
+
+use aquatint::composite::HdrImage;
+use aquatint::render::RenderSettings;
+use aquatint::scene::{Scene, load_scene, parse_scene};
+use std::path::Path;
+
+mod common;
+
+/// The water of a render averaged down by `factor`: per output pixel, the mean radiance of
+/// its factor² pixels (sum of R, G and B) and whether all of them see water.
+fn averaged_water(image: &HdrImage, water: &[bool], factor: u32) -> (Vec<f64>, Vec<bool>) {
+    let (w, h) = (image.width / factor, image.height / factor);
+    let mut radiance = vec![0.0; (w * h) as usize];
+    let mut all_water = vec![true; (w * h) as usize];
+    for y in 0..image.height {
+        for x in 0..image.width {
+            let out = ((y / factor) * w + x / factor) as usize;
+            let p = image.at(x, y);
+            radiance[out] += (p[0] + p[1] + p[2]) as f64 / (factor * factor) as f64;
+            all_water[out] &= water[(y * image.width + x) as usize];
+        }
+    }
+    (radiance, all_water)
+}
+
+/// How a finer render, averaged down, compares with the base render on the water both see.
+struct Agreement {
+    /// Mean water radiance of the finer render over the base's, less one.
+    mean: f64,
+    /// The share of 16 × 16 blocks of water whose means agree within 5 %.
+    blocks_within_5_percent: f64,
+    blocks: usize,
+}
+
+fn agreement(base: &(Vec<f64>, Vec<bool>), finer: &(Vec<f64>, Vec<bool>), width: u32) -> Agreement {
+    let water: Vec<bool> = base.1.iter().zip(&finer.1).map(|(a, b)| *a && *b).collect();
+    let mean = |r: &[f64]| {
+        let (sum, n) = r
+            .iter()
+            .zip(&water)
+            .filter(|(_, w)| **w)
+            .fold((0.0, 0usize), |(s, n), (v, _)| (s + v, n + 1));
+        sum / n as f64
+    };
+    let height = (water.len() as u32) / width;
+    let (mut within, mut blocks) = (0usize, 0usize);
+    for by in 0..height / 16 {
+        for bx in 0..width / 16 {
+            let index = |x: u32, y: u32| ((by * 16 + y) * width + bx * 16 + x) as usize;
+            let cells: Vec<usize> = (0..16)
+                .flat_map(|y| (0..16).map(move |x| (x, y)))
+                .map(|(x, y)| index(x, y))
+                .collect();
+            if !cells.iter().all(|&i| water[i]) {
+                continue;
+            }
+            let sum = |r: &[f64]| cells.iter().map(|&i| r[i]).sum::<f64>();
+            let (a, b) = (sum(&base.0), sum(&finer.0));
+            blocks += 1;
+            if (b / a - 1.0).abs() <= 0.05 {
+                within += 1;
+            }
+            if std::env::var_os("SERIES_MAP").is_some() {
+                eprint!("({bx},{by}) {:+.0} ", 100.0 * (b / a - 1.0));
+            }
+        }
+    }
+    Agreement {
+        mean: mean(&finer.0) / mean(&base.0) - 1.0,
+        blocks_within_5_percent: within as f64 / blocks.max(1) as f64,
+        blocks,
+    }
+}
+
+/// Renders `scene` at W×H×N, 2W×2H×N/4 and 4W×4H×N/16 and checks the issue's two bounds.
+fn holds_at_every_resolution(name: &str, scene: &Scene, width: u32, height: u32, samples: u32) {
+    let at = |factor: u32| {
+        let settings = RenderSettings {
+            width: width * factor,
+            height: height * factor,
+            samples_per_pixel: std::env::var("SERIES_SPP")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .filter(|_| factor > 1)
+                .unwrap_or(samples / (factor * factor)),
+            time_s: 0.0,
+        };
+        // SERIES_MIRROR=1 reflects the sky in the mirror instead of the lobe: for finding
+        // which term disagrees.
+        let options = aquatint::render::RenderOptions {
+            sky_through_lobe: std::env::var_os("SERIES_MIRROR").is_none(),
+            ..Default::default()
+        };
+        let (image, water) = common::render_with_water_mask_and_options(scene, &settings, &options);
+        averaged_water(&image, &water, factor)
+    };
+    let base = at(1);
+    let mut failures = Vec::new();
+    for factor in [2, 4] {
+        let a = agreement(&base, &at(factor), width);
+        eprintln!(
+            "{name}: {}×{}×{} against {width}×{height}×{samples}: mean {:+.2} %, {:.1} % of {} blocks within 5 %",
+            width * factor,
+            height * factor,
+            samples / (factor * factor),
+            100.0 * a.mean,
+            100.0 * a.blocks_within_5_percent,
+            a.blocks
+        );
+        assert!(a.blocks >= 10, "{name}: only {} blocks of water", a.blocks);
+        if a.mean.abs() > 0.01 || a.blocks_within_5_percent < 0.95 {
+            failures.push(factor);
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{name}: the finer renders ×{failures:?} disagree (see above)"
+    );
+}
+
+/// Three explicit Stokes waves of 6, 2 and 0.5 m under a sun 8° high ahead of the default
+/// lake's camera (issue #18's case), over deep open water.
+fn few_waves_low_sun() -> Scene {
+    let text = "[camera]\nposition_m = [-30.0, 62.0, 3.6]\nlook_at_m = [340.0, 700.0, 0.0]\nfov_y_deg = 42.0\n\
+        [sun]\nzenith_deg = 82.0\nazimuth_deg = 30.0\n\
+        [sky]\nmodel = \"cie-clear\"\nhorizontal_illuminance_lux = 16000.0\n\
+        [bottom]\ndepth_m = inf\n\
+        [[waves]]\namplitude_m = 0.08\nwavelength_m = 6.0\ndirection_deg = 200.0\n\
+        [[waves]]\namplitude_m = 0.03\nwavelength_m = 2.0\ndirection_deg = 230.0\nphase_deg = 40.0\n\
+        [[waves]]\namplitude_m = 0.01\nwavelength_m = 0.5\ndirection_deg = 170.0\nphase_deg = 100.0\n";
+    parse_scene(text, Path::new("few-waves.toml")).unwrap()
+}
+
+#[test]
+#[ignore = "issue #18, not yet met: measured ×2 mean −3.94 %, 90.0 % of blocks; ×4 −3.00 %, 59.0 % \
+            (the sun's share moves −4.7 %/−3.3 %, docs/waves.md §5)"]
+fn few_explicit_waves_under_a_low_sun_look_the_same_at_every_resolution() {
+    holds_at_every_resolution("few waves, low sun", &few_waves_low_sun(), 320, 180, 16);
+}
+
+#[test]
+#[ignore = "issue #18, not yet met: lake-wind ×4 mean −0.44 % but 52.2 % of blocks within 5 % \
+            (mid rows darker, near rows brighter, the same at 16 samples: docs/waves.md §5)"]
+fn the_shipped_scenes_with_waves_look_the_same_at_every_resolution() {
+    for name in ["scenes/lake-wind.toml", "scenes/bay-waves.toml"] {
+        let scene = load_scene(Path::new(name)).unwrap();
+        holds_at_every_resolution(name, &scene, 320, 180, 16);
+    }
+}
+
+/// Diagnostic (not a check): the sun's share and the rest of the water, at each resolution.
+#[test]
+#[ignore]
+fn print_the_few_waves_terms_at_every_resolution() {
+    let dark = {
+        let mut s = few_waves_low_sun();
+        s.sun.normal_illuminance_lux = 0.0;
+        s
+    };
+    let factors: Vec<u32> = std::env::var("SERIES_FACTORS")
+        .map(|v| v.split(',').map(|f| f.parse().unwrap()).collect())
+        .unwrap_or(vec![1, 2, 4]);
+    for factor in factors {
+        let settings = RenderSettings {
+            width: 320 * factor,
+            height: 180 * factor,
+            samples_per_pixel: (16 / (factor * factor)).max(1),
+            time_s: 0.0,
+        };
+        let mean = |scene: &Scene| {
+            let (image, water) = common::render_with_water_mask(scene, &settings);
+            let (r, w) = averaged_water(&image, &water, factor);
+            let (s, n) = r
+                .iter()
+                .zip(&w)
+                .filter(|(_, w)| **w)
+                .fold((0.0, 0), |(s, n), (v, _)| (s + v, n + 1));
+            s / n as f64
+        };
+        let bands = |scene: &Scene| {
+            let (image, water) = common::render_with_water_mask(scene, &settings);
+            let (r, w) = averaged_water(&image, &water, factor);
+            let mut out = vec![0.0; 12];
+            for (i, (v, w)) in r.iter().zip(&w).enumerate() {
+                let row = i / 320;
+                if *w && row >= 84 {
+                    out[(row - 84) / 8] += v / 2560.0;
+                }
+            }
+            out
+        };
+        let (a, b) = (bands(&few_waves_low_sun()), bands(&dark));
+        eprintln!(
+            "×{factor} bands: {:?}",
+            a.iter()
+                .zip(&b)
+                .map(|(a, b)| (a - b).round())
+                .collect::<Vec<_>>()
+        );
+        let (all, sky) = (mean(&few_waves_low_sun()), mean(&dark));
+        eprintln!(
+            "×{factor}: water {all:.5}, without the sun {sky:.5}, the sun's {:.5}",
+            all - sky
+        );
+    }
+}
+
+/// The glint of far water, where every wave is unresolved and the exact density of their
+/// slopes makes the lobe, against a telephoto view of the same water that resolves them all
+/// (bumped normals, no lobe): the two agree within the issue's 5 % per block. Measured
+/// before the resolved masking: a Gaussian lobe of the same variance 1.08, the table 0.84
+/// (its Smith factor of the view, 0.82, was the whole gap).
+#[test]
+fn the_far_glint_matches_a_telephoto_view_that_resolves_every_wave() {
+    let with_camera = |fov: f64, lux: f64| {
+        let mut text = String::from(
+            "[camera]\nposition_m = [-30.0, 62.0, 3.6]\nlook_at_m = [0.09, 113.9, 0.0]\n",
+        );
+        text += &format!(
+            "fov_y_deg = {fov}\n[sun]\nzenith_deg = 82.0\nazimuth_deg = 30.0\ndirect_normal_illuminance_lux = {lux}\n"
+        );
+        text += "[sky]\nmodel = \"black\"\n[bottom]\ndepth_m = inf\n\
+            [[waves]]\namplitude_m = 0.08\nwavelength_m = 6.0\ndirection_deg = 200.0\n\
+            [[waves]]\namplitude_m = 0.03\nwavelength_m = 2.0\ndirection_deg = 230.0\nphase_deg = 40.0\n\
+            [[waves]]\namplitude_m = 0.01\nwavelength_m = 0.5\ndirection_deg = 170.0\nphase_deg = 100.0\n";
+        parse_scene(&text, Path::new("far.toml")).unwrap()
+    };
+    let mean_over =
+        |fov: f64, width: u32, height: u32, samples: u32, box_rows: u32, box_cols: u32| {
+            let settings = RenderSettings {
+                width,
+                height,
+                samples_per_pixel: samples,
+                time_s: 0.0,
+            };
+            let mut out = 0.0;
+            for (lux, sign) in [(100_000.0, 1.0), (0.0, -1.0)] {
+                let (image, _) = common::render_with_water_mask(&with_camera(fov, lux), &settings);
+                let (mut sum, mut n) = (0.0, 0);
+                for y in (height - box_rows) / 2..(height + box_rows) / 2 {
+                    for x in (width - box_cols) / 2..(width + box_cols) / 2 {
+                        let p = image.at(x, y);
+                        sum += (p[0] + p[1] + p[2]) as f64;
+                        n += 1;
+                    }
+                }
+                out += sign * sum / n as f64;
+            }
+            out
+        };
+    // The telephoto's 0.65° × 1.16° is 6 × 10 pixels of the 20° view.
+    let wide = mean_over(20.0, 320, 180, 64, 6, 10);
+    let tele = mean_over(0.65, 640, 360, 4, 360, 640);
+    eprintln!(
+        "far glint: 20° view {wide:.1}, telephoto {tele:.1}, ratio {:.3}",
+        wide / tele
+    );
+    assert!(
+        (wide / tele - 1.0).abs() <= 0.05,
+        "the far glint is {:.3} of the telephoto's",
+        wide / tele
+    );
+}
