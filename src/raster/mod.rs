@@ -17,6 +17,7 @@
 pub mod bands;
 pub mod clip;
 pub mod coverage;
+pub mod disk_coverage;
 pub mod gbuffer;
 pub mod mirror;
 pub mod scene;

@@ -384,6 +384,13 @@ impl FrameLighting {
         self.sky.radiance(direction) + self.sun.disk_radiance(direction)
     }
 
+    /// Radiance arriving from `direction` (unit) from the sky alone, without the sun's disk
+    /// (which a shading pass adds as the pixel's mean, `shade::sun_pixels`).
+    #[inline]
+    pub fn sky_radiance(&self, direction: DVec3) -> Radiance {
+        self.sky.radiance(direction)
+    }
+
     /// E_d(0⁺): sun and sky irradiance on the horizontal plane above the water.
     pub fn irradiance_above(&self) -> Irradiance {
         self.sun.irradiance_on(DVec3::Z) + self.sky_horizontal_irradiance

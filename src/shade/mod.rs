@@ -5,6 +5,7 @@ pub mod frame;
 pub mod reflection;
 pub mod sky_lobes;
 pub mod spectral;
+pub mod sun_pixels;
 pub mod surface;
 pub mod water;
 
@@ -176,6 +177,25 @@ impl Lighting {
         }
     }
 
+    /// The sky's radiance from `direction`, without the sun's disk.
+    #[inline]
+    pub fn sky_radiance(&self, direction: DVec3) -> Radiance {
+        match self {
+            Lighting::Rgb(f) => f.sky_radiance(direction),
+            Lighting::Spectral(s) => s.sky_radiance(direction),
+        }
+    }
+
+    /// The mean radiance of a pixel whose share of the sun's disk is `covered`
+    /// (`sun_pixels::SunPixels::share`).
+    #[inline]
+    pub fn sun_covered_radiance(&self, covered: f64) -> Radiance {
+        match self {
+            Lighting::Rgb(f) => f.sun.covered_radiance(covered),
+            Lighting::Spectral(s) => s.sun_covered_radiance(covered),
+        }
+    }
+
     /// Terms the frame skips, and why.
     pub fn notes(&self) -> &[String] {
         match self {
@@ -270,6 +290,22 @@ pub fn shade_into_with(
 ) {
     let width = gbuffer.width as usize;
     let y0 = gbuffer.y0 as usize;
+    // The sun's disk as each pixel's mean (`sun_pixels`), over this pass's rows: seen
+    // directly by the sky samples, and mirrored by calm water's. `None`: point-sampled.
+    let rows = gbuffer.y0..gbuffer.y0 + gbuffer.height;
+    let sun_direction = lighting.sun_direction();
+    let direct_sun = sun_direction
+        .and_then(|s| sun_pixels::SunPixels::new(camera, s, gbuffer.width, rows.clone()));
+    let mirrored_sun = sun_direction
+        .filter(|_| sun_on_water == SunOnWater::Mirror)
+        .and_then(|s| {
+            sun_pixels::SunPixels::new(
+                camera,
+                sun_pixels::mirror_image_direction(s),
+                gbuffer.width,
+                rows,
+            )
+        });
     accumulator
         .par_chunks_mut(width)
         .zip(gbuffer.samples.par_chunks(width))
@@ -292,8 +328,17 @@ pub fn shade_into_with(
                         })
                     }
                     SurfaceKind::Water => {
+                        let normal = g.normal.as_dvec3();
                         let sun = match sun_on_water {
-                            SunOnWater::Mirror => water::SunReflection::Mirror,
+                            // Only a level facet mirrors the sun where `mirrored_sun` has it.
+                            SunOnWater::Mirror => match &mirrored_sun {
+                                Some(m) if normal == DVec3::Z => {
+                                    water::SunReflection::MirrorCovered {
+                                        sun_covered: m.share(x as u32, y as u32),
+                                    }
+                                }
+                                _ => water::SunReflection::Mirror,
+                            },
                             SunOnWater::Glint => water::SunReflection::Glint {
                                 slope_variance: g.slope_variance as f64,
                             },
@@ -302,7 +347,6 @@ pub fn shade_into_with(
                                 pixel_lobe: sky_lobes.and_then(|l| l.get(x as u32, y as u32)),
                             },
                         };
-                        let normal = g.normal.as_dvec3();
                         let bottom_albedo =
                             (g.albedo.x >= 0.0).then(|| Rgb(g.albedo.as_dvec3().to_array()));
                         // The shadow is looked up on the flat surface: the waves only bump
@@ -352,7 +396,21 @@ pub fn shade_into_with(
                         x as f64 + sample_offset.x as f64,
                         y as f64 + sample_offset.y as f64,
                     );
-                    lighting.environment(camera.ray_direction(pixel))
+                    let direction = camera.ray_direction(pixel);
+                    match &direct_sun {
+                        None => lighting.environment(direction),
+                        Some(sun) => {
+                            // The sample's share of the pixel's mean from the disk: every
+                            // sky sample adds it, so the pixel gets it times its sky share.
+                            let covered = sun.share(x as u32, y as u32);
+                            let sky = lighting.sky_radiance(direction);
+                            if covered > 0.0 {
+                                sky + lighting.sun_covered_radiance(covered)
+                            } else {
+                                sky
+                            }
+                        }
+                    }
                 });
                 for (o, v) in out.iter_mut().zip(radiance.rgb().to_f32()) {
                     *o += weight * v;

@@ -268,4 +268,12 @@ impl SpectralLighting {
     pub fn environment(&self, direction: DVec3) -> Radiance {
         self.combine(|f, _| f.environment(direction))
     }
+
+    pub fn sky_radiance(&self, direction: DVec3) -> Radiance {
+        self.combine(|f, _| f.sky_radiance(direction))
+    }
+
+    pub fn sun_covered_radiance(&self, covered: f64) -> Radiance {
+        self.combine(|f, _| f.sun.covered_radiance(covered))
+    }
 }

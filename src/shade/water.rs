@@ -43,6 +43,11 @@ pub enum SunReflection {
     /// A flat mirror: the sun's disk, seen where the mirror direction falls in it.
     #[default]
     Mirror,
+    /// A flat mirror, with the sun's reflection the pixel's mean instead of the sample's
+    /// point value: the sun's mirror image covers the share `sun_covered` of the pixel
+    /// (`shade::sun_pixels`), and the sample reflects Fresnel's R times L_sun times it. A
+    /// mesh seen in the reflection hides it.
+    MirrorCovered { sun_covered: f64 },
     /// A rough surface: facets whose slopes the pixel does not resolve, of total mean-square
     /// slope `slope_variance` about the shading normal, as a Cox–Munk/Beckmann glint lobe
     /// (`sky::glint`). The sun's disk joins the lobe as its own slope variance
@@ -169,7 +174,9 @@ pub fn water_terms_occluded(
         WaterModel::Qss | WaterModel::QssMultipleScattering => {
             corrected_terms(frame, view, normal, depth_m, sun, bottom_albedo, occlusion)
         }
-        WaterModel::Paper => printed_terms(frame, view, normal, depth_m, bottom_albedo, occlusion),
+        WaterModel::Paper => {
+            printed_terms(frame, view, normal, depth_m, sun, bottom_albedo, occlusion)
+        }
     }
 }
 
@@ -324,6 +331,17 @@ fn corrected_terms(
         },
         reflected_sun: match sun {
             SunReflection::Mirror => frame.sun.disk_radiance(mirror) * reflectance,
+            SunReflection::MirrorCovered { sun_covered } => match occlusion.reflected_mesh {
+                Some(_) => Radiance::ZERO,
+                // Fresnel's R at the sun's own incidence, not the sample's: the pixel's mean is
+                // ∫ R(view) L_sun [view in the image] over the pixel, and inside the image the
+                // view's incidence is the sun's (to ±r); at the sample's, R would move with
+                // where in a large pixel the sample lies (2.5 % at 1° pixels, 80°).
+                None => {
+                    let cos_sun = frame.sun.direction().dot(normal).clamp(0.0, 1.0);
+                    frame.sun.covered_radiance(sun_covered) * fresnel::reflectance(cos_sun, n)
+                }
+            },
             SunReflection::Glint { slope_variance }
             | SunReflection::Lobe { slope_variance, .. } => {
                 glint_radiance(frame, view, normal, slope_variance)
@@ -494,6 +512,7 @@ fn printed_terms(
     view: DVec3,
     normal: DVec3,
     depth_m: f64,
+    sun: SunReflection,
     bottom_albedo: Option<Rgb>,
     occlusion: Occlusion,
 ) -> WaterTerms {
@@ -503,12 +522,27 @@ fn printed_terms(
     let theta_i = cos_i.acos();
     let mirror = view - normal * (2.0 * view.dot(normal));
     let gamma = paper::eq11_reflectance(theta_i, n);
-    let sun_in_mirror = frame.sun.disk_radiance(mirror) != Radiance::ZERO;
-    let reflected_sun = if sun_in_mirror {
-        Radiance(frame.sun.normal_irradiance().rgb()) * (gamma * occlusion.sun_visibility)
-    } else {
-        Radiance::ZERO
+    // The share of the pixel (or of the sample, point-sampled) that mirrors the sun.
+    let sun_in_mirror = match sun {
+        SunReflection::MirrorCovered { sun_covered } if frame.sun.is_above_horizon() => {
+            if occlusion.reflected_mesh.is_some() {
+                0.0
+            } else {
+                sun_covered
+            }
+        }
+        _ if frame.sun.disk_radiance(mirror) != Radiance::ZERO => 1.0,
+        _ => 0.0,
     };
+    // Eq. 11 at the sun's incidence for the pixel's mean (see `corrected_terms`).
+    let gamma_sun = match sun {
+        SunReflection::MirrorCovered { .. } => {
+            paper::eq11_reflectance(frame.sun.direction().dot(normal).clamp(0.0, 1.0).acos(), n)
+        }
+        _ => gamma,
+    };
+    let reflected_sun = Radiance(frame.sun.normal_irradiance().rgb())
+        * (gamma_sun * occlusion.sun_visibility * sun_in_mirror);
     let cos_j = fresnel::refracted_cosine(cos_i, n).unwrap_or(1.0);
     let incident = (frame.sun.irradiance_on(DVec3::Z) * occlusion.sun_visibility
         + frame.sky_horizontal_irradiance)

@@ -89,6 +89,19 @@ impl Sun {
             Radiance::ZERO
         }
     }
+
+    /// The mean radiance of a pixel whose share of the disk (or of its mirror image) is
+    /// `covered` (`shade::sun_pixels`: the area of the pixel the disk's image covers, per unit
+    /// of the pixel's solid angle): L = E⊥/Ω times it, the expectation of
+    /// [`Self::disk_radiance`] over the pixel's point samples; zero below the horizon.
+    #[inline]
+    pub fn covered_radiance(&self, covered: f64) -> Radiance {
+        if self.is_above_horizon() {
+            self.radiance * covered
+        } else {
+            Radiance::ZERO
+        }
+    }
 }
 
 #[cfg(test)]

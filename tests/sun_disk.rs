@@ -1,0 +1,169 @@
+//! The sun's energy in the image does not depend on the resolution or the sample count
+//! (issue #18 items 2 and 4): seen directly, and mirrored by calm water.
+//!
+//! The energy is Σ over the pixels near the disk's image of (L_on − L_off) · Ω_px, L_off
+//! the same render with the sun's beam at 0 lux (the sky is given by its own illuminance, so
+//! it does not change), Ω_px each pixel's exact solid angle. It must be E⊥ (times Fresnel's
+//! R for the mirror) within 1 % at 64, 128, 256 and 512 px wide and 1, 4 and 16 samples per
+//! pixel; the disk is about 4 px across at 512.
+
+use aquatint::camera::PinholeCamera;
+use aquatint::composite::HdrImage;
+use aquatint::optics::fresnel;
+use aquatint::render::{RenderSettings, prepare, render};
+use aquatint::scene::{Scene, parse_scene};
+use glam::{DVec2, DVec3};
+
+mod common;
+
+const WIDTHS: [u32; 4] = [64, 128, 256, 512];
+const SAMPLES: [u32; 3] = [1, 4, 16];
+const SUN_LUX: f64 = 85_000.0;
+const SUN_ZENITH_DEG: f64 = 80.0;
+const SUN_AZIMUTH_DEG: f64 = 20.0;
+
+/// No mesh, deep calm water, a clear sky of its own illuminance; the camera 2 m up looks
+/// 5° left of the sun and at `pitch_deg` elevation, with a 17° vertical field (f ≈ 430 px at
+/// 512 × 128, where the disk is 4 px across).
+fn scene(name: &str, pitch_deg: f64, sun_lux: f64) -> Scene {
+    let azimuth = (SUN_AZIMUTH_DEG - 5.0).to_radians();
+    let pitch = pitch_deg.to_radians();
+    let look = DVec3::new(
+        azimuth.sin() * pitch.cos(),
+        azimuth.cos() * pitch.cos(),
+        pitch.sin(),
+    ) * 100.0
+        + DVec3::new(0.0, 0.0, 2.0);
+    let text = format!(
+        "[camera]\nposition_m = [0.0, 0.0, 2.0]\nlook_at_m = [{}, {}, {}]\nfov_y_deg = 17.0\n\
+         [sun]\nzenith_deg = {SUN_ZENITH_DEG}\nazimuth_deg = {SUN_AZIMUTH_DEG}\n\
+         direct_normal_illuminance_lux = {sun_lux}\n\
+         [sky]\nmodel = \"cie-clear\"\nhorizontal_illuminance_lux = 16000.0\n\
+         [water]\nmodel = \"qss\"\n\
+         [bottom]\ndepth_m = inf\n",
+        look.x, look.y, look.z
+    );
+    let dir = common::scratch("sun_disk", name);
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, &text).unwrap();
+    parse_scene(&text, &path).unwrap()
+}
+
+fn luminance(p: [f32; 3]) -> f64 {
+    0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64
+}
+
+/// The solid angle of pixel (x, y): the two spherical triangles of its corners' rays
+/// (Van Oosterom & Strackee 1983).
+fn pixel_solid_angle(camera: &PinholeCamera, x: u32, y: u32) -> f64 {
+    let ray = |dx: f64, dy: f64| camera.ray_direction(DVec2::new(x as f64 + dx, y as f64 + dy));
+    let triangle = |a: DVec3, b: DVec3, c: DVec3| {
+        let num = a.dot(b.cross(c)).abs();
+        let den = 1.0 + a.dot(b) + b.dot(c) + c.dot(a);
+        2.0 * num.atan2(den)
+    };
+    let (a, b, c, d) = (ray(0.0, 0.0), ray(1.0, 0.0), ray(1.0, 1.0), ray(0.0, 1.0));
+    triangle(a, b, c) + triangle(a, c, d)
+}
+
+/// Σ (L_on − L_off) Ω_px [lx] over the pixels whose centre lies within 3 disk radii plus
+/// two pixels of `direction`'s image.
+fn energy_near(camera: &PinholeCamera, on: &HdrImage, off: &HdrImage, direction: DVec3) -> f64 {
+    let (centre, _) = camera
+        .project(camera.position_site() + direction * 1.0e6)
+        .unwrap();
+    let radius = 3.0 * aquatint::sky::sun::SUN_ANGULAR_RADIUS_RAD * camera.focal_px() + 2.0;
+    let mut energy = 0.0;
+    for y in 0..camera.height() {
+        for x in 0..camera.width() {
+            let p = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
+            if (p - centre).length() <= radius {
+                let i = (y * camera.width() + x) as usize;
+                let dl = luminance(on.pixels[i]) - luminance(off.pixels[i]);
+                energy += dl * pixel_solid_angle(camera, x, y);
+            }
+        }
+    }
+    energy
+}
+
+/// The sun's energy near `direction(sun)`'s image for every width and sample count.
+fn energies(
+    name: &str,
+    pitch_deg: f64,
+    direction: impl Fn(DVec3) -> DVec3,
+) -> Vec<(u32, u32, f64)> {
+    let (on, off) = (
+        scene(name, pitch_deg, SUN_LUX),
+        scene(&format!("{name}-off"), pitch_deg, 0.0),
+    );
+    let mut out = Vec::new();
+    for width in WIDTHS {
+        for samples in SAMPLES {
+            let settings = RenderSettings {
+                width,
+                height: width / 4,
+                samples_per_pixel: samples,
+                time_s: 0.0,
+            };
+            let p_on = prepare(&on, &settings).unwrap();
+            let p_off = prepare(&off, &settings).unwrap();
+            let sun = p_on.lighting.sun_direction().unwrap();
+            let (i_on, i_off) = (
+                render(&p_on, &settings, &|| {}),
+                render(&p_off, &settings, &|| {}),
+            );
+            out.push((
+                width,
+                samples,
+                energy_near(&p_on.camera, &i_on, &i_off, direction(sun)),
+            ));
+        }
+    }
+    out
+}
+
+fn check(what: &str, energies: &[(u32, u32, f64)], expected: f64) {
+    let report: Vec<String> = energies
+        .iter()
+        .map(|(w, n, e)| format!("{w} px × {n}: {:.6}", e / expected))
+        .collect();
+    eprintln!("{what}: energy / expected: {}", report.join(", "));
+    let (lo, hi) = energies
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(lo, hi), &(_, _, e)| {
+            (lo.min(e), hi.max(e))
+        });
+    assert!(
+        hi / lo - 1.0 < 0.01,
+        "{what}: the energy moves by {:.2} % between renders (relative to E): {}",
+        100.0 * (hi / lo - 1.0),
+        report.join(", ")
+    );
+    for (w, n, e) in energies {
+        assert!(
+            (e / expected - 1.0).abs() < 0.01,
+            "{what}: {w} px × {n} samples carries {:.4} of the expected energy; all: {}",
+            e / expected,
+            report.join(", ")
+        );
+    }
+}
+
+#[test]
+fn the_sun_in_view_carries_its_irradiance_at_every_resolution_and_sample_count() {
+    // The sun 10° up, the camera 7° up: the disk 3° above the image's centre.
+    let energies = energies("direct", 7.0, |sun| sun);
+    check("the sun in view", &energies, SUN_LUX);
+}
+
+#[test]
+fn the_suns_mirror_image_on_calm_water_carries_fresnels_share_of_it() {
+    // The mirror image 10° down, the camera 7° down.
+    let energies = energies("mirror", -7.0, |sun| DVec3::new(sun.x, sun.y, -sun.z));
+    // Fresnel's R at the mirror's incidence, the sun's zenith angle.
+    let scene = scene("mirror-n", -7.0, SUN_LUX);
+    let n = scene.water.refractive_index;
+    let r = fresnel::reflectance(SUN_ZENITH_DEG.to_radians().cos(), n);
+    check("the sun's mirror image", &energies, SUN_LUX * r);
+}
