@@ -26,6 +26,11 @@ const SUN_AZIMUTH_DEG: f64 = 20.0;
 /// 5° left of the sun and at `pitch_deg` elevation, with a 17° vertical field (f ≈ 430 px at
 /// 512 × 128, where the disk is 4 px across).
 fn scene(name: &str, pitch_deg: f64, sun_lux: f64) -> Scene {
+    scene_with_mesh(name, pitch_deg, sun_lux, None)
+}
+
+/// As [`scene`], with an OBJ mesh (grey) when given.
+fn scene_with_mesh(name: &str, pitch_deg: f64, sun_lux: f64, obj: Option<&str>) -> Scene {
     let azimuth = (SUN_AZIMUTH_DEG - 5.0).to_radians();
     let pitch = pitch_deg.to_radians();
     let look = DVec3::new(
@@ -44,6 +49,11 @@ fn scene(name: &str, pitch_deg: f64, sun_lux: f64) -> Scene {
         look.x, look.y, look.z
     );
     let dir = common::scratch("sun_disk", name);
+    let mut text = text;
+    if let Some(obj) = obj {
+        std::fs::write(dir.join("mesh.obj"), obj).unwrap();
+        text += "[[mesh]]\npath = \"mesh.obj\"\nalbedo = [0.5, 0.5, 0.5]\n";
+    }
     let path = dir.join("scene.toml");
     std::fs::write(&path, &text).unwrap();
     parse_scene(&text, &path).unwrap()
@@ -166,4 +176,86 @@ fn the_suns_mirror_image_on_calm_water_carries_fresnels_share_of_it() {
     let n = scene.water.refractive_index;
     let r = fresnel::reflectance(SUN_ZENITH_DEG.to_radians().cos(), n);
     check("the sun's mirror image", &energies, SUN_LUX * r);
+}
+
+/// The sun's direction in the scenes above.
+fn sun_direction() -> DVec3 {
+    aquatint::sky::sun::direction_from_angles(
+        SUN_ZENITH_DEG.to_radians(),
+        SUN_AZIMUTH_DEG.to_radians(),
+    )
+}
+
+/// A thin wall 50 m away whose vertical east edge passes through the sun's centre as seen
+/// from the camera, hiding the disk's western half: the face the camera sees is turned
+/// from the sun, so only the sky lights it and the sun's beam changes nothing of it.
+fn wall_through_the_sun() -> String {
+    let p = DVec3::new(0.0, 0.0, 2.0) + sun_direction() * 50.0;
+    let (x0, x1, y0, y1, z0, z1) = (p.x - 30.0, p.x, p.y - 0.01, p.y + 0.01, -1.0, p.z + 20.0);
+    let mut text = String::from("o wall\n");
+    for k in 0..8 {
+        let x = if k & 1 == 0 { x0 } else { x1 };
+        let y = if k & 2 == 0 { y0 } else { y1 };
+        let z = if k & 4 == 0 { z0 } else { z1 };
+        text += &format!("v {x} {y} {z}\n");
+    }
+    for [a, b, c, d] in [
+        [1, 3, 4, 2],
+        [5, 6, 8, 7],
+        [1, 2, 6, 5],
+        [3, 7, 8, 4],
+        [1, 5, 7, 3],
+        [2, 4, 8, 6],
+    ] {
+        text += &format!("f {a} {b} {c}\nf {a} {c} {d}\n");
+    }
+    text
+}
+
+#[test]
+fn a_mesh_crossing_the_disk_hides_the_part_it_covers() {
+    let wall = wall_through_the_sun();
+    let on = scene_with_mesh("wall", 7.0, SUN_LUX, Some(&wall));
+    let off = scene_with_mesh("wall-off", 7.0, 0.0, Some(&wall));
+    for (width, samples) in [(256, 16), (512, 16), (512, 4)] {
+        let settings = RenderSettings {
+            width,
+            height: width / 4,
+            samples_per_pixel: samples,
+            time_s: 0.0,
+        };
+        let (p_on, p_off) = (
+            prepare(&on, &settings).unwrap(),
+            prepare(&off, &settings).unwrap(),
+        );
+        let (i_on, i_off) = (
+            render(&p_on, &settings, &|| {}),
+            render(&p_off, &settings, &|| {}),
+        );
+        let share = energy_near(&p_on.camera, &i_on, &i_off, sun_direction()) / SUN_LUX;
+        eprintln!("{width} px × {samples}: the wall leaves {share:.4} of the sun");
+        // Half the disk, to within the samples' resolution of the edge (the edge crosses
+        // about four pixels of the disk, each seen by `samples` samples).
+        assert!(
+            (share - 0.5).abs() < 0.06,
+            "{width} px × {samples}: the wall leaves {share:.4} of the sun"
+        );
+    }
+}
+
+#[test]
+fn the_suns_pixels_do_not_depend_on_the_thread_count() {
+    for (name, pitch) in [("threads-direct", 7.0), ("threads-mirror", -7.0)] {
+        let scene = scene(name, pitch, SUN_LUX);
+        let settings = RenderSettings {
+            width: 256,
+            height: 64,
+            samples_per_pixel: 4,
+            time_s: 0.0,
+        };
+        let prepared = prepare(&scene, &settings).unwrap();
+        let one = common::render_on_threads(&prepared, &settings, 1);
+        let three = common::render_on_threads(&prepared, &settings, 3);
+        assert!(one.pixels == three.pixels, "{name}: 1 and 3 threads differ");
+    }
 }

@@ -14,8 +14,8 @@
 //! linearised the same way (the renderer draws through the linear cover, `render::lens_warp`).
 //!
 //! Each pixel's share of the disk is the ellipse's area inside the pixel over the ellipse's
-//! area, a_i / A (`raster::disk_coverage`, exact); the shares of a disk wholly in view sum to
-//! 1. The pixel's mean radiance from the sun is E⊥ · (a_i / A) / Ω_i, Ω_i the pixel's own
+//! area, a_i / A (`raster::disk_coverage`, exact); the shares of a disk wholly in view sum
+//! to one. The pixel's mean radiance from the sun is E⊥ · (a_i / A) / Ω_i, Ω_i the pixel's own
 //! solid angle (its corners' rays, two spherical triangles), so that Σ_i L_i Ω_i = E⊥
 //! exactly for a disk wholly in view, at any resolution. In units of the disk's radiance
 //! L_sun = E⊥/Ω (`sky::sun`) that is L_sun · (a_i / A) · Ω / Ω_i, and Ω / A is the solid angle
