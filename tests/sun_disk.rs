@@ -234,10 +234,11 @@ fn a_mesh_crossing_the_disk_hides_the_part_it_covers() {
         );
         let share = energy_near(&p_on.camera, &i_on, &i_off, sun_direction()) / SUN_LUX;
         eprintln!("{width} px × {samples}: the wall leaves {share:.4} of the sun");
-        // Half the disk, to within the samples' resolution of the edge (the edge crosses
-        // about four pixels of the disk, each seen by `samples` samples).
+        // Half the disk, to within the samples' resolution of the edge: the edge crosses
+        // about four pixels of the disk, and each pixel's share of sky samples is a multiple
+        // of 1/`samples` (0.491 and 0.513 at 16 samples, 0.554 at 4, measured).
         assert!(
-            (share - 0.5).abs() < 0.06,
+            (share - 0.5).abs() < 0.25 / (samples as f64).sqrt(),
             "{width} px × {samples}: the wall leaves {share:.4} of the sun"
         );
     }
