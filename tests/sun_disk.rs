@@ -26,11 +26,17 @@ const SUN_AZIMUTH_DEG: f64 = 20.0;
 /// 5° left of the sun and at `pitch_deg` elevation, with a 17° vertical field (f ≈ 430 px at
 /// 512 × 128, where the disk is 4 px across).
 fn scene(name: &str, pitch_deg: f64, sun_lux: f64) -> Scene {
-    scene_with_mesh(name, pitch_deg, sun_lux, None)
+    scene_with_mesh(name, pitch_deg, sun_lux, None, "")
 }
 
-/// As [`scene`], with an OBJ mesh (grey) when given.
-fn scene_with_mesh(name: &str, pitch_deg: f64, sun_lux: f64, obj: Option<&str>) -> Scene {
+/// As [`scene`], with an OBJ mesh (grey) when given, and `extra` lines.
+fn scene_with_mesh(
+    name: &str,
+    pitch_deg: f64,
+    sun_lux: f64,
+    obj: Option<&str>,
+    extra: &str,
+) -> Scene {
     let azimuth = (SUN_AZIMUTH_DEG - 5.0).to_radians();
     let pitch = pitch_deg.to_radians();
     let look = DVec3::new(
@@ -45,7 +51,7 @@ fn scene_with_mesh(name: &str, pitch_deg: f64, sun_lux: f64, obj: Option<&str>) 
          direct_normal_illuminance_lux = {sun_lux}\n\
          [sky]\nmodel = \"cie-clear\"\nhorizontal_illuminance_lux = 16000.0\n\
          [water]\nmodel = \"qss\"\n\
-         [bottom]\ndepth_m = inf\n",
+         [bottom]\ndepth_m = inf\n{extra}",
         look.x, look.y, look.z
     );
     let dir = common::scratch("sun_disk", name);
@@ -215,8 +221,8 @@ fn wall_through_the_sun() -> String {
 #[test]
 fn a_mesh_crossing_the_disk_hides_the_part_it_covers() {
     let wall = wall_through_the_sun();
-    let on = scene_with_mesh("wall", 7.0, SUN_LUX, Some(&wall));
-    let off = scene_with_mesh("wall-off", 7.0, 0.0, Some(&wall));
+    let on = scene_with_mesh("wall", 7.0, SUN_LUX, Some(&wall), "");
+    let off = scene_with_mesh("wall-off", 7.0, 0.0, Some(&wall), "");
     for (width, samples) in [(256, 16), (512, 16), (512, 4)] {
         let settings = RenderSettings {
             width,
@@ -258,5 +264,48 @@ fn the_suns_pixels_do_not_depend_on_the_thread_count() {
         let one = common::render_on_threads(&prepared, &settings, 1);
         let three = common::render_on_threads(&prepared, &settings, 3);
         assert!(one.pixels == three.pixels, "{name}: 1 and 3 threads differ");
+    }
+}
+
+#[test]
+fn a_spectral_render_keeps_the_suns_energy_across_resolutions_too() {
+    // Every band group's sun goes through the same shares: the disk in view and its mirror
+    // image at 64 px × 1 and 256 px × 16 carry the same energy.
+    let spectral = "[output]\nspectral_bands = 6\n";
+    for (name, pitch, mirrored) in [("spectral", 7.0, false), ("spectral-mirror", -7.0, true)] {
+        let on = scene_with_mesh(name, pitch, SUN_LUX, None, spectral);
+        let off = scene_with_mesh(&format!("{name}-off"), pitch, 0.0, None, spectral);
+        let mut energies = Vec::new();
+        for (width, samples) in [(64, 1), (256, 16)] {
+            let settings = RenderSettings {
+                width,
+                height: width / 4,
+                samples_per_pixel: samples,
+                time_s: 0.0,
+            };
+            let (p_on, p_off) = (
+                prepare(&on, &settings).unwrap(),
+                prepare(&off, &settings).unwrap(),
+            );
+            let sun = sun_direction();
+            let direction = if mirrored {
+                DVec3::new(sun.x, sun.y, -sun.z)
+            } else {
+                sun
+            };
+            energies.push(energy_near(
+                &p_on.camera,
+                &render(&p_on, &settings, &|| {}),
+                &render(&p_off, &settings, &|| {}),
+                direction,
+            ));
+        }
+        let ratio = energies[1] / energies[0];
+        eprintln!(
+            "{name}: {:.1} lx at 64 px × 1, ratio {ratio:.6}",
+            energies[0]
+        );
+        assert!(energies[0] > 0.0);
+        assert!((ratio - 1.0).abs() < 0.01, "{name}: {energies:?}");
     }
 }

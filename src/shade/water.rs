@@ -536,7 +536,7 @@ fn printed_terms(
     };
     // Eq. 11 at the sun's incidence for the pixel's mean (see `corrected_terms`).
     let gamma_sun = match sun {
-        SunReflection::MirrorCovered { .. } => {
+        SunReflection::MirrorCovered { .. } if sun_in_mirror > 0.0 => {
             paper::eq11_reflectance(frame.sun.direction().dot(normal).clamp(0.0, 1.0).acos(), n)
         }
         _ => gamma,
