@@ -221,6 +221,60 @@ mod tests {
     }
 
     #[test]
+    fn each_pixel_gets_the_mean_of_the_point_samples_of_the_disk() {
+        // The expectation of `Sun::disk_radiance` over the pixel's area (a fine grid of point
+        // samples of the exact disk, through the camera's rays) against the closed form's
+        // share: the linearised ellipse and the solid-angle weighting change it by less than
+        // the pixel's change of solid angle, and the image's total by less than 10⁻³.
+        let sun = crate::sky::sun::Sun::new(1.45, 0.35, 100_000.0, 5800.0);
+        let n = 400;
+        for width in [64, 512] {
+            let cam = camera(width, width * 9 / 16);
+            let pixels = SunPixels::new(&cam, sun.direction(), width, 0..cam.height()).unwrap();
+            let (mut sampled, mut closed) = (0.0, 0.0);
+            for y in 0..cam.height() {
+                for x in 0..width {
+                    let s = pixels.share(x, y);
+                    // Pixels next to the disk's, where the grid may find a sliver.
+                    let near = (x.saturating_sub(1)..=x + 1)
+                        .any(|i| (y.saturating_sub(1)..=y + 1).any(|j| pixels.share(i, j) > 0.0));
+                    if !near {
+                        continue;
+                    }
+                    let mut hits = 0usize;
+                    for i in 0..n {
+                        for j in 0..n {
+                            let p = DVec2::new(
+                                x as f64 + (i as f64 + 0.5) / n as f64,
+                                y as f64 + (j as f64 + 0.5) / n as f64,
+                            );
+                            let radiance = sun.disk_radiance(cam.ray_direction(p));
+                            hits += usize::from(radiance != crate::radiometry::Radiance::ZERO);
+                        }
+                    }
+                    let mean = hits as f64 / (n * n) as f64;
+                    assert!(
+                        (s - mean).abs() < 0.01 * mean.max(s) + 2e-4,
+                        "{width} px, pixel ({x}, {y}): {s} closed form vs {mean} sampled"
+                    );
+                    let omega = pixel_solid_angle(&cam, x, y);
+                    sampled += mean * omega;
+                    closed += s * omega;
+                }
+            }
+            assert!(sampled > 0.0, "{width} px: the disk is in view");
+            eprintln!(
+                "{width} px: closed form / point samples = {}",
+                closed / sampled
+            );
+            assert!(
+                (closed / sampled - 1.0).abs() < 1e-3,
+                "{width} px: {closed} vs {sampled}"
+            );
+        }
+    }
+
+    #[test]
     fn a_block_of_rows_holds_the_same_values_as_the_whole_image() {
         let cam = camera(800, 450);
         let d = DVec3::new(0.3, 1.0, 0.04).normalize();
