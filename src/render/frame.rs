@@ -543,6 +543,7 @@ pub fn render_tile(
             &shade::MeshLight {
                 shadows: setup.shadows.as_ref(),
                 reflection: view.as_ref(),
+                level_render: prepared.level_render,
             },
             sky_lobes.as_ref(),
             1.0,

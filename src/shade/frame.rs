@@ -1,6 +1,7 @@
 //! Everything about the light that is the same for every pixel of a frame, computed once:
 //! the sun, the sky, the refracted sun and sky light below the surface, the water's optics.
 
+use super::water_upward::WaterUpwardLight;
 use crate::numeric::quadrature::GaussLegendre;
 use crate::optics::model::WaterModel;
 use crate::optics::sky_light::{RefractedSkyLight, SkyLightAtDepth, SkyLightMethod};
@@ -214,6 +215,8 @@ pub struct FrameLighting {
     pub multiple_scattering: Option<FrameMultipleScattering>,
     /// Terms the frame skips, and why (reported with `--explain`).
     pub notes: Vec<String>,
+    /// The light the water sends up, onto surfaces that face it (`shade::water_upward`).
+    pub water_upward: WaterUpwardLight,
 }
 
 impl FrameLighting {
@@ -359,7 +362,8 @@ impl FrameLighting {
         let constant_depth = constant_depth_m.map(|depth| {
             ConstantDepth::new(&water, depth, mu_sun_refracted, sun_irradiance_below.rgb())
         });
-        FrameLighting {
+        let mut frame = FrameLighting {
+            water_upward: WaterUpwardLight::NONE,
             constant_depth,
             sun,
             sky_horizontal_irradiance: horizontal_irradiance(&sky),
@@ -375,7 +379,10 @@ impl FrameLighting {
             sky_method,
             multiple_scattering,
             notes,
-        }
+        };
+        // Shaded as the frame's own open water, so computed from the frame once it is whole.
+        frame.water_upward = WaterUpwardLight::of(&frame);
+        frame
     }
 
     /// Radiance arriving from `direction` (unit) with nothing in the way: sky plus sun disk.

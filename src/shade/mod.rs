@@ -7,13 +7,14 @@ pub mod sky_lobes;
 pub mod spectral;
 pub mod surface;
 pub mod water;
+pub mod water_upward;
 
 use crate::camera::PinholeCamera;
 use crate::radiometry::{Radiance, Rgb};
 use crate::raster::SunShadows;
 use crate::raster::gbuffer::{GBuffer, SurfaceKind};
 pub use frame::FrameLighting;
-pub use reflection::MirrorView;
+pub use reflection::{MirrorView, ReflectedMesh};
 pub use sky_lobes::PixelSkyLobes;
 pub use spectral::SpectralLighting;
 
@@ -125,12 +126,35 @@ impl Lighting {
         }
     }
 
-    /// As [`Self::surface`], with `sun_visibility` of the sun reaching the point.
+    /// As [`Self::surface`], with the meshes' shadows: `shadows`' sun visibility at the
+    /// render-space `position` and at the water point (`level_render` high) that mirrors the
+    /// sun onto it.
     #[inline]
-    pub fn surface_lit(&self, normal: DVec3, albedo: Rgb, sun_visibility: f64) -> Radiance {
+    pub fn surface_lit(
+        &self,
+        position: Vec3,
+        normal: DVec3,
+        albedo: Rgb,
+        shadows: &SunShadows,
+        level_render: f32,
+    ) -> Radiance {
+        let sun_visibility = shadows.sun_visibility(position, normal.as_vec3()) as f64;
+        let water_sun_visibility = self
+            .first_frame()
+            .water_upward
+            .sun_source(position.as_dvec3(), f64::from(level_render))
+            .map_or(0.0, |p| shadows.sun_visibility(p.as_vec3(), Vec3::Z) as f64);
         match self {
-            Lighting::Rgb(f) => surface::lambertian_radiance_lit(f, normal, albedo, sun_visibility),
-            Lighting::Spectral(s) => s.surface_lit(normal, albedo, sun_visibility),
+            Lighting::Rgb(f) => surface::lambertian_radiance_lit(
+                f,
+                normal,
+                albedo,
+                sun_visibility,
+                water_sun_visibility,
+            ),
+            Lighting::Spectral(s) => {
+                s.surface_lit(normal, albedo, sun_visibility, water_sun_visibility)
+            }
         }
     }
 
@@ -245,12 +269,16 @@ fn bottom_sun_visibility(
 pub struct MeshLight<'a> {
     pub shadows: Option<&'a SunShadows>,
     pub reflection: Option<&'a MirrorView<'a>>,
+    /// The water level in render coordinates, where the shadows are tested for the sun's
+    /// image the water sends up (`shade::water_upward`).
+    pub level_render: f32,
 }
 
 impl MeshLight<'_> {
     pub const NONE: MeshLight<'static> = MeshLight {
         shadows: None,
         reflection: None,
+        level_render: 0.0,
     };
 }
 
@@ -285,9 +313,11 @@ pub fn shade_into_with(
                         Some(match meshes.shadows {
                             None => lighting.surface(g.normal.as_dvec3(), albedo),
                             Some(s) => lighting.surface_lit(
+                                g.position,
                                 g.normal.as_dvec3(),
                                 albedo,
-                                s.sun_visibility(g.position, g.normal) as f64,
+                                s,
+                                meshes.level_render,
                             ),
                         })
                     }
@@ -323,7 +353,14 @@ pub fn shade_into_with(
                                 .unwrap_or(sun_visibility)
                             }),
                             reflected_mesh: meshes.reflection.and_then(|r| {
-                                r.reflected_radiance(x as u32, y as u32, g.position, view, normal)
+                                r.reflected_mesh(
+                                    x as u32,
+                                    y as u32,
+                                    g.position,
+                                    view,
+                                    normal,
+                                    g.slope_variance as f64,
+                                )
                             }),
                         };
                         let radiance = if occlusion == water::Occlusion::NONE {

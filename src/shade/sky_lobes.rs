@@ -12,7 +12,7 @@
 //! about the pixel's centre, so the centre's lobe differs from the samples' mean by terms of
 //! second order in the offsets; a lobe taken at one sample instead was first order, and
 //! visibly shifted the wave pattern's reflection. Every other term (the sun's glint, the light
-//! from the water, a mesh's reflection looked up along the sample's own mirror ray) stays per
+//! from the water, a mesh's reflection looked up along the sample's own lobe rays) stays per
 //! sample. The frame's difference from per-sample lobes is bounded in tests/waves_render.rs.
 //!
 //! Only RGB lighting keeps the pixels' lobes; spectral lighting, whose band groups each

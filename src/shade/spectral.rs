@@ -220,7 +220,12 @@ impl SpectralLighting {
         occlusion: super::water::Occlusion,
     ) -> Radiance {
         let per_group = super::water::Occlusion {
-            reflected_mesh: occlusion.reflected_mesh.map(|_| Radiance::ZERO),
+            reflected_mesh: occlusion
+                .reflected_mesh
+                .map(|mesh| super::reflection::ReflectedMesh {
+                    radiance: Radiance::ZERO,
+                    ..mesh
+                }),
             ..occlusion
         };
         let water = self.combine(|f, bands| {
@@ -233,19 +238,27 @@ impl SpectralLighting {
             Some(mesh) => {
                 let weight =
                     super::water::reflected_weight(&self.groups[0].frame, view, normal, sun);
-                water + mesh * weight
+                water + mesh.radiance * (weight * mesh.share)
             }
         }
     }
 
-    /// As [`Self::surface`], with `sun_visibility` of the sun reaching the point.
-    pub fn surface_lit(&self, normal: DVec3, albedo: Rgb, sun_visibility: f64) -> Radiance {
+    /// As [`Self::surface`], with `sun_visibility` of the sun reaching the point and
+    /// `water_sun_visibility` of it reaching the water that mirrors it there.
+    pub fn surface_lit(
+        &self,
+        normal: DVec3,
+        albedo: Rgb,
+        sun_visibility: f64,
+        water_sun_visibility: f64,
+    ) -> Radiance {
         self.combine(|f, bands| {
             super::surface::lambertian_radiance_lit(
                 f,
                 normal,
                 self.band_albedo(bands, albedo),
                 sun_visibility,
+                water_sun_visibility,
             )
         })
     }

@@ -3,6 +3,7 @@
 //! `paper` model).
 
 use super::frame::FrameLighting;
+use super::reflection::ReflectedMesh;
 use super::sky_lobes::SkyThroughLobe;
 use crate::optics::model::WaterModel;
 use crate::optics::{bottom, fresnel, paper, qss};
@@ -140,10 +141,10 @@ pub struct Occlusion {
     /// bottom is displaced from its shadow on the surface as the refracted sun puts it.
     /// The printed model (`paper`) takes the surface's share for everything.
     pub sun_visibility_bottom: f64,
-    /// The radiance of a mesh seen along the reflected direction, which replaces the sky's
-    /// radiance there (Fresnel-weighted the same way: the mesh hides the sky, it does not
-    /// add to it).
-    pub reflected_mesh: Option<Radiance>,
+    /// A mesh seen along the reflected directions: its radiance replaces the sky's over its
+    /// share of the reflection (Fresnel-weighted the same way: the mesh hides the sky, it
+    /// does not add to it).
+    pub reflected_mesh: Option<ReflectedMesh>,
 }
 
 impl Occlusion {
@@ -319,7 +320,9 @@ fn corrected_terms(
     let reflectance = surface.facet_reflectance;
     let mut terms = WaterTerms {
         reflected_sky: match occlusion.reflected_mesh {
-            Some(mesh) => mesh * surface.albedo,
+            Some(mesh) => {
+                surface.sky * (1.0 - mesh.share) + mesh.radiance * (surface.albedo * mesh.share)
+            }
             None => surface.sky,
         },
         reflected_sun: match sun {
@@ -533,10 +536,12 @@ fn printed_terms(
             * paper::eq15_bottom_per_irradiance(albedo.0[c], a.0[c], b.0[c], cos_j, depth_m);
     }
     WaterTerms {
-        reflected_sky: occlusion
-            .reflected_mesh
-            .unwrap_or_else(|| frame.sky.radiance(mirror))
-            * gamma,
+        reflected_sky: match occlusion.reflected_mesh {
+            Some(mesh) => {
+                frame.sky.radiance(mirror) * (1.0 - mesh.share) + mesh.radiance * mesh.share
+            }
+            None => frame.sky.radiance(mirror),
+        } * gamma,
         reflected_sun,
         column_below: Radiance(column_below),
         bottom_below: Radiance(bottom_below),

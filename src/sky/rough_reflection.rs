@@ -252,6 +252,43 @@ pub fn rough_reflection(
     }
 }
 
+/// The directions the lobe of [`rough_reflection`] reflects toward the camera and their
+/// weights, the rule's nodes themselves: Σ w_k L(l_k) is its sky and Σ w_k its albedo. What
+/// stands in for the sky along some of them (a mesh seen in the water) is weighted the same
+/// way, so that a mesh is blurred by the lobe as the sky is.
+pub fn lobe_rays(
+    view: DVec3,
+    normal: DVec3,
+    slope_variance: f64,
+    eta: f64,
+) -> [(DVec3, f64); 2 * NODES_ALONG] {
+    let to_camera = -view;
+    let mu = to_camera.dot(normal).clamp(1e-6, 1.0);
+    let in_plane = to_camera - normal * mu;
+    let along = if in_plane.length_squared() > 1e-18 {
+        in_plane.normalize()
+    } else {
+        normal.any_orthonormal_vector()
+    };
+    let across = normal.cross(along);
+    let s = (0.5 * slope_variance.max(0.0)).sqrt();
+    let sin_view = (1.0 - mu * mu).sqrt();
+    let rule = rule_for(s, sin_view / mu);
+    let across_tilt = s * ACROSS_NODE;
+    let mut rays = [(DVec3::Z, 0.0); 2 * NODES_ALONG];
+    for (k, (t, w)) in rule.nodes.into_iter().zip(rule.weights).enumerate() {
+        let inverse_length = 1.0 / (1.0 + (s * t).powi(2) + across_tilt * across_tilt).sqrt();
+        let cos_facet = ((mu - s * t * sin_view) * inverse_length).max(0.0);
+        let weight = 0.5 * fresnel::reflectance(cos_facet, eta) * w * rule.unmasked;
+        let tilted = normal - along * (s * t);
+        for (j, sign) in [1.0, -1.0].into_iter().enumerate() {
+            let facet = (tilted - across * (sign * across_tilt)) * inverse_length;
+            rays[2 * k + j] = (facet * (2.0 * cos_facet) - to_camera, weight);
+        }
+    }
+    rays
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

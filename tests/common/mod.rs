@@ -28,8 +28,8 @@ pub fn render_with_water_mask(scene: &Scene, settings: &RenderSettings) -> (HdrI
 
 /// The linear image and, per pixel, whether the pixel centre sees water that reflects the
 /// sky: water whose flat mirror (the mirrored meshes at the same pixel, docs/reflections.md)
-/// shows no mesh. Water reflecting the pier is brown, not blue, and under the pier's black
-/// underside only its dim water-leaving light remains.
+/// shows no mesh. Water reflecting the pier is brown, not blue, and under the pier its
+/// underside, lit only by the water's upward light, is dim.
 #[allow(dead_code)]
 pub fn render_with_sky_reflecting_water_mask(
     scene: &Scene,
