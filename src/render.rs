@@ -20,7 +20,6 @@ use crate::sky::rough_reflection::TESTED_SLOPE_VARIANCE;
 use crate::water_surface;
 use crate::water_surface::wave_jets::PixelWaveJets;
 use crate::waves::filter_bank::FilterBank;
-use crate::waves::footprint::mean_square_slope;
 use crate::waves::frame_waves::FrameWaves;
 use crate::waves::near_field::FootprintCensus;
 use crate::waves::slope_density::UnresolvedSlopeDensity;
@@ -358,21 +357,6 @@ pub fn prepare_with_budget(
         );
     }
     let mut lighting = frame_lighting(scene)?;
-    // The whole surface's mean-square slope: every explicit harmonic's, and the wind's
-    // (Cox–Munk's total, or its components' where they alone exceed it, docs/waves.md §5).
-    let explicit_variance: f64 = waves[..scene.waves.len()]
-        .iter()
-        .map(mean_square_slope)
-        .sum();
-    let wind_components: f64 = waves[scene.waves.len()..]
-        .iter()
-        .map(mean_square_slope)
-        .sum();
-    let total_slope_variance = explicit_variance
-        + wind_slope_variance.map_or(wind_components, |cm| cm.max(wind_components));
-    if total_slope_variance > 0.0 {
-        lighting.set_total_slope_variance(total_slope_variance);
-    }
     if let Some(density) = UnresolvedSlopeDensity::new(&waves[..scene.waves.len()]) {
         lighting.add_note(format!(
             "the explicit waves' unresolved slopes: their exact density (not a Gaussian), \

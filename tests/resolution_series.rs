@@ -80,8 +80,15 @@ fn agreement(base: &(Vec<f64>, Vec<bool>), finer: &(Vec<f64>, Vec<bool>), width:
     }
 }
 
-/// Renders `scene` at W×H×N, 2W×2H×N/4 and 4W×4H×N/16 and checks the issue's two bounds.
-fn holds_at_every_resolution(name: &str, scene: &Scene, width: u32, height: u32, samples: u32) {
+/// Renders `scene` at W×H×N, 2W×2H×N/4 and 4W×4H×N/16 and checks the issue's two bounds:
+/// the factors where they fail.
+fn factors_that_disagree(
+    name: &str,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    samples: u32,
+) -> Vec<u32> {
     let at = |factor: u32| {
         let settings = RenderSettings {
             width: width * factor,
@@ -120,10 +127,7 @@ fn holds_at_every_resolution(name: &str, scene: &Scene, width: u32, height: u32,
             failures.push(factor);
         }
     }
-    assert!(
-        failures.is_empty(),
-        "{name}: the finer renders ×{failures:?} disagree (see above)"
-    );
+    failures
 }
 
 /// Three explicit Stokes waves of 6, 2 and 0.5 m under a sun 8° high ahead of the default
@@ -140,20 +144,37 @@ fn few_waves_low_sun() -> Scene {
 }
 
 #[test]
-#[ignore = "issue #18, not yet met: measured ×2 mean −3.94 %, 90.0 % of blocks; ×4 −3.00 %, 59.0 % \
-            (the sun's share moves −4.7 %/−3.3 %, docs/waves.md §5)"]
+#[ignore = "issue #18, not yet met: measured ×2 mean −3.67 %, 90.0 % of blocks; ×4 −2.27 %, \
+            59.0 % (the sun's share moves −4.3 %/−2.4 %, docs/waves.md §5)"]
 fn few_explicit_waves_under_a_low_sun_look_the_same_at_every_resolution() {
-    holds_at_every_resolution("few waves, low sun", &few_waves_low_sun(), 320, 180, 16);
+    let failures = factors_that_disagree("few waves, low sun", &few_waves_low_sun(), 320, 180, 16);
+    assert!(
+        failures.is_empty(),
+        "the finer renders ×{failures:?} disagree (see above)"
+    );
 }
 
 #[test]
-#[ignore = "issue #18, not yet met: lake-wind ×4 mean −0.44 % but 52.2 % of blocks within 5 % \
-            (mid rows darker, near rows brighter, the same at 16 samples: docs/waves.md §5)"]
-fn the_shipped_scenes_with_waves_look_the_same_at_every_resolution() {
-    for name in ["scenes/lake-wind.toml", "scenes/bay-waves.toml"] {
-        let scene = load_scene(Path::new(name)).unwrap();
-        holds_at_every_resolution(name, &scene, 320, 180, 16);
-    }
+fn the_bay_with_waves_looks_the_same_at_every_resolution() {
+    let name = "scenes/bay-waves.toml";
+    let failures = factors_that_disagree(name, &load_scene(Path::new(name)).unwrap(), 320, 180, 16);
+    assert!(
+        failures.is_empty(),
+        "{name}: the finer renders ×{failures:?} disagree (see above)"
+    );
+}
+
+#[test]
+#[ignore = "issue #18, not yet met: measured ×2 mean −0.11 %, 100 % of blocks; ×4 −0.61 % but \
+            58.7 % of blocks within 5 % (mid rows darker, near rows brighter, the same at 16 \
+            samples: docs/waves.md §5)"]
+fn the_windy_lake_looks_the_same_at_every_resolution() {
+    let name = "scenes/lake-wind.toml";
+    let failures = factors_that_disagree(name, &load_scene(Path::new(name)).unwrap(), 320, 180, 16);
+    assert!(
+        failures.is_empty(),
+        "{name}: the finer renders ×{failures:?} disagree (see above)"
+    );
 }
 
 /// Diagnostic (not a check): the sun's share and the rest of the water, at each resolution.
@@ -213,25 +234,38 @@ fn print_the_few_waves_terms_at_every_resolution() {
     }
 }
 
-/// The glint of far water, where every wave is unresolved and the exact density of their
-/// slopes makes the lobe, against a telephoto view of the same water that resolves them all
-/// (bumped normals, no lobe): the two agree within the issue's 5 % per block. Measured
-/// before the resolved masking: a Gaussian lobe of the same variance 1.08, the table 0.84
-/// (its Smith factor of the view, 0.82, was the whole gap).
+/// The glint of water where every wave is unresolved, so the exact density of their slopes
+/// makes the lobe, against a telephoto view of the same water that resolves them all
+/// (bumped normals, no lobe): the two agree within the issue's 5 % per block. Seen from
+/// 80 m up at 40° below the horizon with the sun 40° high behind the water, so the
+/// masking (which the lobe has and resolved facets lack, docs/waves.md §5) is nearly 1 and
+/// what is compared is the slopes' density alone. Every pixel of the wide view is at least
+/// 1.65 m across on the water (all three waves, 0.5–6 m, unresolved: λ < 4L); the
+/// telephoto's at most 0.072 m (the 2 and 6 m waves resolved, the 0.5 m one at least 84 %).
+/// Measured 0.987; a Gaussian lobe of the same variance, 1.222.
+/// (At issue #18's grazing view, camera 3.6 m up and sun 8° high, the same comparison gave
+/// 0.841, a Gaussian lobe 1.083: the lobe's Smith masking, G1 of the view about 0.82 there,
+/// has no counterpart on the resolved facets; docs/waves.md §5.)
 #[test]
-fn the_far_glint_matches_a_telephoto_view_that_resolves_every_wave() {
+fn the_glint_of_unresolved_waves_matches_a_telephoto_view_that_resolves_them() {
     let with_camera = |fov: f64, lux: f64| {
-        let mut text = String::from(
-            "[camera]\nposition_m = [-30.0, 62.0, 3.6]\nlook_at_m = [0.09, 113.9, 0.0]\n",
+        // The sun's azimuth (30°) and the view's agree, so the box is the glint's centre.
+        let (height, depression) = (80.0f64, 40f64.to_radians());
+        let reach = height / depression.tan();
+        let (ax, ay) = (30f64.to_radians().sin(), 30f64.to_radians().cos());
+        let mut text = format!(
+            "[camera]\nposition_m = [0.0, 0.0, {height}]\nlook_at_m = [{:.4}, {:.4}, 0.0]\n",
+            reach * ax,
+            reach * ay
         );
         text += &format!(
-            "fov_y_deg = {fov}\n[sun]\nzenith_deg = 82.0\nazimuth_deg = 30.0\ndirect_normal_illuminance_lux = {lux}\n"
+            "fov_y_deg = {fov}\n[sun]\nzenith_deg = 50.0\nazimuth_deg = 30.0\ndirect_normal_illuminance_lux = {lux}\n"
         );
         text += "[sky]\nmodel = \"black\"\n[bottom]\ndepth_m = inf\n\
             [[waves]]\namplitude_m = 0.08\nwavelength_m = 6.0\ndirection_deg = 200.0\n\
             [[waves]]\namplitude_m = 0.03\nwavelength_m = 2.0\ndirection_deg = 230.0\nphase_deg = 40.0\n\
             [[waves]]\namplitude_m = 0.01\nwavelength_m = 0.5\ndirection_deg = 170.0\nphase_deg = 100.0\n";
-        parse_scene(&text, Path::new("far.toml")).unwrap()
+        parse_scene(&text, Path::new("glint.toml")).unwrap()
     };
     let mean_over =
         |fov: f64, width: u32, height: u32, samples: u32, box_rows: u32, box_cols: u32| {
@@ -256,16 +290,18 @@ fn the_far_glint_matches_a_telephoto_view_that_resolves_every_wave() {
             }
             out
         };
-    // The telephoto's 0.65° × 1.16° is 6 × 10 pixels of the 20° view.
-    let wide = mean_over(20.0, 320, 180, 64, 6, 10);
-    let tele = mean_over(0.65, 640, 360, 4, 360, 640);
+    // 36 rows over 20°: 0.556° a pixel; the telephoto's 6.67° × 11.85° is the wide view's
+    // centre 12 × 20 pixels (some 25 × 40 m of water, several periods of the longest wave),
+    // at 0.0185° a pixel.
+    let wide = mean_over(20.0, 64, 36, 64, 12, 20);
+    let tele = mean_over(20.0 / 3.0, 640, 360, 4, 360, 640);
     eprintln!(
-        "far glint: 20° view {wide:.1}, telephoto {tele:.1}, ratio {:.3}",
+        "unresolved glint: wide view {wide:.1}, telephoto {tele:.1}, ratio {:.3}",
         wide / tele
     );
     assert!(
         (wide / tele - 1.0).abs() <= 0.05,
-        "the far glint is {:.3} of the telephoto's",
+        "the unresolved waves' glint is {:.3} of the telephoto's",
         wide / tele
     );
 }

@@ -217,15 +217,12 @@ pub struct FrameLighting {
     /// scene has `[[waves]]` (`waves::slope_density`; set by the render's preparation).
     pub explicit_slopes:
         Option<std::sync::Arc<crate::waves::slope_density::UnresolvedSlopeDensity>>,
-    /// The whole wave field's mean-square slope, resolved or not (the same at every
-    /// footprint): the masking and shadowing of the sun's glint are the whole surface's,
-    /// however its slopes are split between the bumped normal and the lobe
-    /// (`shade::water::glint_radiance`). None for still water.
-    pub total_slope_variance: Option<f64>,
     /// Terms the frame skips, and why (reported with `--explain`).
     pub notes: Vec<String>,
-    /// The light the water sends up, onto surfaces that face it (`shade::water_upward`).
-    pub water_upward: WaterUpwardLight,
+    /// The light the water sends up, onto surfaces that face it (`shade::water_upward`):
+    /// taken on first use, so a frame without such surfaces (or one whose water never asks
+    /// for the sky rings) does not pay for it.
+    water_upward: OnceLock<WaterUpwardLight>,
 }
 
 impl FrameLighting {
@@ -371,8 +368,8 @@ impl FrameLighting {
         let constant_depth = constant_depth_m.map(|depth| {
             ConstantDepth::new(&water, depth, mu_sun_refracted, sun_irradiance_below.rgb())
         });
-        let mut frame = FrameLighting {
-            water_upward: WaterUpwardLight::NONE,
+        FrameLighting {
+            water_upward: OnceLock::new(),
             constant_depth,
             sun,
             sky_horizontal_irradiance: horizontal_irradiance(&sky),
@@ -388,12 +385,14 @@ impl FrameLighting {
             sky_method,
             multiple_scattering,
             explicit_slopes: None,
-            total_slope_variance: None,
             notes,
-        };
-        // Shaded as the frame's own open water, so computed from the frame once it is whole.
-        frame.water_upward = WaterUpwardLight::of(&frame);
-        frame
+        }
+    }
+
+    /// The light the water sends up (`shade::water_upward`), shaded as the frame's own open
+    /// water, so taken from the whole frame on first use.
+    pub fn water_upward(&self) -> &WaterUpwardLight {
+        self.water_upward.get_or_init(|| WaterUpwardLight::of(self))
     }
 
     /// Radiance arriving from `direction` (unit) with nothing in the way: sky plus sun disk.

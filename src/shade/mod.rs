@@ -142,7 +142,7 @@ impl Lighting {
         let sun_visibility = shadows.sun_visibility(position, normal.as_vec3()) as f64;
         let water_sun_visibility = self
             .first_frame()
-            .water_upward
+            .water_upward()
             .sun_source(position.as_dvec3(), f64::from(level_render))
             .map_or(0.0, |p| shadows.sun_visibility(p.as_vec3(), Vec3::Z) as f64);
         match self {
@@ -187,18 +187,6 @@ impl Lighting {
             Lighting::Spectral(s) => {
                 for f in s.frames_mut() {
                     f.explicit_slopes = Some(density.clone());
-                }
-            }
-        }
-    }
-
-    /// Gives every frame the whole wave field's mean-square slope.
-    pub fn set_total_slope_variance(&mut self, variance: f64) {
-        match self {
-            Lighting::Rgb(f) => f.total_slope_variance = Some(variance),
-            Lighting::Spectral(s) => {
-                for f in s.frames_mut() {
-                    f.total_slope_variance = Some(variance);
                 }
             }
         }

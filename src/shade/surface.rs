@@ -35,7 +35,7 @@ pub fn lambertian_radiance_lit(
         .sky
         .irradiance_on(normal, frame.sky_horizontal_irradiance);
     let water = frame
-        .water_upward
+        .water_upward()
         .irradiance_on(normal, water_sun_visibility);
     (sun + sky + water).lambertian_radiance(albedo)
 }

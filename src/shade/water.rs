@@ -330,33 +330,8 @@ fn glint_radiance(
                 }
             }
         }),
-    } * incoming.z.max(0.0)
-        * resolved_masking(frame, to_sun.z, -view.z, variance);
+    } * incoming.z.max(0.0);
     Radiance(frame.sun.normal_irradiance().rgb()) * value
-}
-
-/// The masking and shadowing the lobe's own Smith factors (of its unresolved `variance`)
-/// leave out: those of the slopes the bumped normal resolves. A resolved facet is a point on
-/// the flat plane, seen and lit whatever the waves in front of it; the whole surface's
-/// G1(μ; σ²_total), split as G1(σ²_total)/G1(σ²_lobe) here and G1(σ²_lobe) in the lobe, is
-/// the same at every footprint, so the glint's masking no longer changes with the
-/// resolution (the cosines are the vertical's, where the lobe's are the bumped normal's: the
-/// split is exact for flat resolved water and to first order in its slope otherwise).
-fn resolved_masking(frame: &FrameLighting, mu_sun: f64, mu_view: f64, variance: f64) -> f64 {
-    let Some(total) = frame.total_slope_variance else {
-        return 1.0;
-    };
-    let lobe = variance.max(1e-12);
-    let total = (total + SUN_DISK_SLOPE_VARIANCE).max(lobe);
-    if total <= lobe {
-        return 1.0;
-    }
-    let g = crate::sky::glint::smith_masking;
-    let ratio = |mu: f64| {
-        let own = g(mu, lobe);
-        if own > 0.0 { g(mu, total) / own } else { 0.0 }
-    };
-    ratio(mu_sun) * ratio(mu_view)
 }
 
 fn corrected_terms(

@@ -53,13 +53,6 @@ pub struct WaterUpwardLight {
 }
 
 impl WaterUpwardLight {
-    /// Nothing from the water (a frame before it is computed, a black scene).
-    pub const NONE: WaterUpwardLight = WaterUpwardLight {
-        diffuse: Irradiance::ZERO,
-        sun_beam: Irradiance::ZERO,
-        sun_travel: DVec3::Z,
-    };
-
     /// The water's upward light for `frame`, its flat open water at the frame's one bottom
     /// depth (infinitely deep without one).
     pub fn of(frame: &FrameLighting) -> WaterUpwardLight {
@@ -128,7 +121,8 @@ mod tests {
     use crate::scene::parse_scene;
 
     fn frame() -> FrameLighting {
-        let text = "[sun]\nzenith_deg = 60.0\nazimuth_deg = 180.0\n\
+        let text = "[camera]\nposition_m = [0.0, 0.0, 2.0]\nlook_at_m = [0.0, 10.0, 0.0]\n\
+                    [sun]\nzenith_deg = 60.0\nazimuth_deg = 180.0\n\
                     direct_normal_illuminance_lux = 80000.0\n\
                     [sky]\nmodel = \"cie-clear\"\nhorizontal_illuminance_lux = 15000.0\n\
                     [water]\npreset = \"kaneda-fine-day\"\n[bottom]\ndepth_m = 5.0\n";
