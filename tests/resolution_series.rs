@@ -133,14 +133,9 @@ fn factors_that_disagree(
 /// Three explicit Stokes waves of 6, 2 and 0.5 m under a sun 8° high ahead of the default
 /// lake's camera (issue #18's case), over deep open water.
 fn few_waves_low_sun() -> Scene {
-    let text = "[camera]\nposition_m = [-30.0, 62.0, 3.6]\nlook_at_m = [340.0, 700.0, 0.0]\nfov_y_deg = 42.0\n\
-        [sun]\nzenith_deg = 82.0\nazimuth_deg = 30.0\n\
-        [sky]\nmodel = \"cie-clear\"\nhorizontal_illuminance_lux = 16000.0\n\
-        [bottom]\ndepth_m = inf\n\
-        [[waves]]\namplitude_m = 0.08\nwavelength_m = 6.0\ndirection_deg = 200.0\n\
-        [[waves]]\namplitude_m = 0.03\nwavelength_m = 2.0\ndirection_deg = 230.0\nphase_deg = 40.0\n\
-        [[waves]]\namplitude_m = 0.01\nwavelength_m = 0.5\ndirection_deg = 170.0\nphase_deg = 100.0\n";
-    parse_scene(text, Path::new("few-waves.toml")).unwrap()
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/few-waves/few-waves.toml");
+    load_scene(&path).unwrap()
 }
 
 #[test]
