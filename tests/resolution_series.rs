@@ -89,21 +89,37 @@ fn factors_that_disagree(
     height: u32,
     samples: u32,
 ) -> Vec<u32> {
+    // SERIES_NO_SUN=1 renders the sky's part alone: for finding which term disagrees.
+    let mut scene = scene.clone();
+    if std::env::var_os("SERIES_NO_SUN").is_some() {
+        scene.sun.normal_illuminance_lux = 0.0;
+    }
+    // SERIES_NO_MESHES=1 leaves the meshes out (the reflections of the shore and the pier).
+    if std::env::var_os("SERIES_NO_MESHES").is_some() {
+        scene.meshes.clear();
+    }
+    let scene = &scene;
     let at = |factor: u32| {
         let settings = RenderSettings {
             width: width * factor,
             height: height * factor,
-            samples_per_pixel: std::env::var("SERIES_SPP")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .filter(|_| factor > 1)
-                .unwrap_or(samples / (factor * factor)),
+            // SERIES_SPP / SERIES_BASE_SPP override the finer renders' / the base's samples.
+            samples_per_pixel: std::env::var(if factor > 1 {
+                "SERIES_SPP"
+            } else {
+                "SERIES_BASE_SPP"
+            })
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(samples / (factor * factor)),
             time_s: 0.0,
         };
         // SERIES_MIRROR=1 reflects the sky in the mirror instead of the lobe: for finding
         // which term disagrees.
         let options = aquatint::render::RenderOptions {
             sky_through_lobe: std::env::var_os("SERIES_MIRROR").is_none(),
+            // SERIES_NO_GRID=1 sums every wave per sample (no near-field height grid).
+            near_field_grid: std::env::var_os("SERIES_NO_GRID").is_none(),
             ..Default::default()
         };
         let (image, water) = common::render_with_water_mask_and_options(scene, &settings, &options);
