@@ -7,6 +7,7 @@ mod diff;
 mod radiance;
 mod render;
 mod render_outputs;
+mod sun;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -41,6 +42,9 @@ enum Command {
     /// The camera of a photo from surveyed control points: residual report and a [camera]
     /// block for the scene.
     Calibrate(Box<calibrate::CalibrateArgs>),
+    /// Where the sun is for a place and a local time (NREL's SPA), and the date's sunrise
+    /// and sunset.
+    Sun(Box<sun::SunArgs>),
 }
 
 /// The run's memory budget: `--memory-limit SIZE` when given, else half of the machine's
@@ -66,6 +70,7 @@ pub fn main() -> ExitCode {
         Command::Radiance(args) => radiance::run(*args),
         Command::Validate(args) => validate::run_command(args),
         Command::Calibrate(args) => calibrate::run(*args),
+        Command::Sun(args) => sun::run(*args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

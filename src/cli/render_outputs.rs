@@ -181,6 +181,7 @@ pub fn render_and_write_frame(
             _ => "mirror",
         },
         "format": if format.exr { "exr".to_owned() } else { format!("png{png_bits}") },
+        "sun": sun_record(scene),
     });
     let sidecar = Sidecar {
         program: Program::this(),
@@ -202,6 +203,33 @@ pub fn render_and_write_frame(
         return Err(error.into());
     }
     Ok(notes)
+}
+
+/// The sun's direction and where it came from: the scene's angles, or its date, time and
+/// site through the solar position algorithm.
+fn sun_record(scene: &Scene) -> serde_json::Value {
+    let sun = &scene.sun;
+    match (&sun.time, &scene.site) {
+        (Some(time), Some(site)) => json!({
+            "zenith_deg": sun.zenith_deg,
+            "azimuth_deg": sun.azimuth_deg,
+            "from": "date_time and [site], NREL SPA (Reda & Andreas 2004)",
+            "date_time": time.text,
+            "delta_t_s": time.delta_t_s,
+            "site": {
+                "latitude_deg": site.latitude_deg,
+                "longitude_deg": site.longitude_deg,
+                "elevation_m": site.elevation_m,
+                "pressure_hpa": site.pressure_hpa,
+                "temperature_c": site.temperature_c,
+            },
+        }),
+        _ => json!({
+            "zenith_deg": sun.zenith_deg,
+            "azimuth_deg": sun.azimuth_deg,
+            "from": "the scene's zenith_deg and azimuth_deg",
+        }),
+    }
 }
 
 /// Writes the before/after page `page`: the photo (re-written beside the page as

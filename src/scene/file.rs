@@ -9,6 +9,7 @@ use serde::Deserialize;
 pub struct SceneFile {
     pub output: Option<OutputTable>,
     pub camera: CameraTable,
+    pub site: Option<SiteTable>,
     pub sun: Option<SunTable>,
     pub sky: Option<SkyTable>,
     pub water: Option<WaterTable>,
@@ -63,12 +64,25 @@ pub struct CameraFile {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SunTable {
+    pub date_time: Option<String>,
+    pub delta_t_s: Option<f64>,
     pub zenith_deg: Option<f64>,
     pub azimuth_deg: Option<f64>,
     pub direct_normal_illuminance_lux: Option<f64>,
     pub direct_normal_irradiance_w_m2: Option<f64>,
     pub luminous_efficacy_lm_w: Option<f64>,
     pub cct_k: Option<f64>,
+}
+
+/// `[site]`: where on the Earth the scene is, for the sun's position from `[sun] date_time`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SiteTable {
+    pub latitude_deg: Option<f64>,
+    pub longitude_deg: Option<f64>,
+    pub elevation_m: Option<f64>,
+    pub pressure_hpa: Option<f64>,
+    pub temperature_c: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

@@ -2,6 +2,7 @@
 //! every path against the scene file's folder. The result is plain data for the later stages;
 //! nothing here decodes meshes or images.
 
+pub mod date_time;
 pub mod error;
 pub mod file;
 pub mod inputs;
@@ -88,10 +89,48 @@ impl CameraSpec {
     }
 }
 
+/// `[site]`: the place the sun is seen from (`sky::solar_position`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SiteSpec {
+    pub latitude_deg: f64,
+    pub longitude_deg: f64,
+    pub elevation_m: f64,
+    /// Given, or the standard atmosphere's at `elevation_m`.
+    pub pressure_hpa: f64,
+    pub temperature_c: f64,
+}
+
+impl SiteSpec {
+    pub fn observer(&self) -> crate::sky::solar_position::Observer {
+        crate::sky::solar_position::Observer {
+            latitude_deg: self.latitude_deg,
+            longitude_deg: self.longitude_deg,
+            elevation_m: self.elevation_m,
+            pressure_hpa: self.pressure_hpa,
+            temperature_c: self.temperature_c,
+        }
+    }
+}
+
+/// The local date and time the sun's position was computed for (`[sun] date_time`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SunTime {
+    /// As written in the scene.
+    pub text: String,
+    pub date_time: date_time::DateTime,
+    /// TT − UT used [s].
+    pub delta_t_s: f64,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct SunSpec {
+    /// The topocentric zenith [°]: given, or from `time` at the `[site]` (refraction
+    /// included).
     pub zenith_deg: f64,
+    /// From north, clockwise [°] (about the site's +y axis, taken as north).
     pub azimuth_deg: f64,
+    /// Where the direction came from: None when zenith and azimuth were given.
+    pub time: Option<SunTime>,
     /// Direct-beam illuminance on a plane facing the sun [lux].
     pub normal_illuminance_lux: f64,
     pub cct_k: f64,
@@ -243,6 +282,8 @@ pub struct Scene {
     pub source: PathBuf,
     pub output: Output,
     pub camera: CameraSpec,
+    /// `[site]`, when given.
+    pub site: Option<SiteSpec>,
     pub sun: SunSpec,
     pub sky: SkySpec,
     pub water: WaterSpec,
@@ -404,7 +445,8 @@ impl Validator<'_> {
         {
             return Err(self.error(("output", None, "width"), e.to_string()));
         }
-        let sun = self.sun(file.sun.unwrap_or_default())?;
+        let site = file.site.as_ref().map(|t| self.site(t)).transpose()?;
+        let sun = self.sun(file.sun.unwrap_or_default(), site.as_ref())?;
         let sky = self.sky(file.sky.unwrap_or_default())?;
         let bottom_given_depth = file.bottom.as_ref().is_some_and(|b| b.depth_m.is_some());
         let bottom = self.bottom(file.bottom.unwrap_or_default())?;
@@ -441,6 +483,7 @@ impl Validator<'_> {
             source: self.path.to_owned(),
             output,
             camera,
+            site,
             sun,
             sky,
             water,
@@ -695,11 +738,115 @@ impl Validator<'_> {
         Ok(parameters)
     }
 
-    fn sun(&self, t: file::SunTable) -> Result<SunSpec, SceneError> {
+    fn site(&self, t: &file::SiteTable) -> Result<SiteSpec, SceneError> {
+        let at = |key| ("site", None, key);
+        let required = |key, v: Option<f64>| {
+            v.ok_or_else(|| self.error(at(key), format!("[site] needs {key}")))
+        };
+        let latitude_deg = self.in_range(
+            at("latitude_deg"),
+            required("latitude_deg", t.latitude_deg)?,
+            -90.0,
+            90.0,
+        )?;
+        let longitude_deg = self.in_range(
+            at("longitude_deg"),
+            required("longitude_deg", t.longitude_deg)?,
+            -180.0,
+            180.0,
+        )?;
+        let elevation_m = self.in_range(
+            at("elevation_m"),
+            t.elevation_m.unwrap_or(0.0),
+            -500.0,
+            9000.0,
+        )?;
+        let pressure_hpa = self.in_range(
+            at("pressure_hpa"),
+            t.pressure_hpa
+                .unwrap_or_else(|| crate::sky::solar_position::standard_pressure_hpa(elevation_m)),
+            100.0,
+            1100.0,
+        )?;
+        let temperature_c = self.in_range(
+            at("temperature_c"),
+            t.temperature_c.unwrap_or(10.0),
+            -90.0,
+            60.0,
+        )?;
+        Ok(SiteSpec {
+            latitude_deg,
+            longitude_deg,
+            elevation_m,
+            pressure_hpa,
+            temperature_c,
+        })
+    }
+
+    fn sun(&self, t: file::SunTable, site: Option<&SiteSpec>) -> Result<SunSpec, SceneError> {
+        use crate::sky::solar_position::{DEFAULT_DELTA_T_S, Instant, solar_position};
         let at = |key| ("sun", None, key);
-        let zenith_deg =
-            self.in_range(at("zenith_deg"), t.zenith_deg.unwrap_or(45.0), 0.0, 180.0)?;
-        let azimuth_deg = self.finite(at("azimuth_deg"), t.azimuth_deg.unwrap_or(180.0))?;
+        let (zenith_deg, azimuth_deg, time) = match &t.date_time {
+            None => {
+                if t.delta_t_s.is_some() {
+                    return Err(self.error(at("delta_t_s"), "applies only with date_time"));
+                }
+                let zenith_deg =
+                    self.in_range(at("zenith_deg"), t.zenith_deg.unwrap_or(45.0), 0.0, 180.0)?;
+                let azimuth_deg = self.finite(at("azimuth_deg"), t.azimuth_deg.unwrap_or(180.0))?;
+                (zenith_deg, azimuth_deg, None)
+            }
+            Some(text) => {
+                for (key, given) in [
+                    ("zenith_deg", t.zenith_deg.is_some()),
+                    ("azimuth_deg", t.azimuth_deg.is_some()),
+                ] {
+                    if given {
+                        return Err(self.error(
+                            at(key),
+                            format!("give either date_time (with [site]) or {key}, not both"),
+                        ));
+                    }
+                }
+                let Some(site) = site else {
+                    return Err(self.error(
+                        at("date_time"),
+                        "the sun's position from date_time needs [site] latitude_deg and longitude_deg",
+                    ));
+                };
+                let date_time =
+                    date_time::parse_date_time(text).map_err(|e| self.error(at("date_time"), e))?;
+                if date_time.year > 6000 {
+                    return Err(self.error(
+                        at("date_time"),
+                        format!(
+                            "year {}: the solar position algorithm covers the years −2000 to 6000",
+                            date_time.year
+                        ),
+                    ));
+                }
+                let delta_t_s = self.in_range(
+                    at("delta_t_s"),
+                    t.delta_t_s.unwrap_or(DEFAULT_DELTA_T_S),
+                    -100.0,
+                    200.0,
+                )?;
+                let instant = Instant::from_utc(
+                    date_time.year,
+                    date_time.month,
+                    date_time.day,
+                    date_time.utc_seconds_of_day(),
+                    delta_t_s,
+                );
+                let position = solar_position(&site.observer(), instant);
+                let time = SunTime {
+                    text: text.clone(),
+                    date_time,
+                    delta_t_s,
+                };
+                (position.zenith_deg, position.azimuth_deg, Some(time))
+            }
+        };
         let normal_illuminance_lux = match (
             t.direct_normal_illuminance_lux,
             t.direct_normal_irradiance_w_m2,
@@ -740,6 +887,7 @@ impl Validator<'_> {
         Ok(SunSpec {
             zenith_deg,
             azimuth_deg,
+            time,
             normal_illuminance_lux,
             cct_k,
         })

@@ -4,6 +4,7 @@ pub mod cie;
 pub mod colour;
 pub mod glint;
 pub mod rough_reflection;
+pub mod solar_position;
 pub mod sun;
 
 use crate::radiometry::{Irradiance, Radiance, Rgb};
