@@ -214,3 +214,83 @@ fn a_date_without_a_site_or_with_angles_or_without_a_zone_is_refused_by_name() {
         assert!(error.message.contains(says), "{extra}: {error}");
     }
 }
+
+/// `aquatint sun --json` answers the paper's case with the field names; a bad date
+/// exits with 1 and says what is wrong.
+#[test]
+fn the_sun_command_answers_the_papers_case() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_aquatint"))
+        .args([
+            "sun",
+            "--latitude",
+            "39.742476",
+            "--longitude",
+            "-105.1786",
+            "--elevation-m",
+            "1830.14",
+            "--date-time",
+            "2003-10-17T12:30:30-07:00",
+            "--pressure-hpa",
+            "820",
+            "--temperature-c",
+            "11",
+            "--delta-t-s",
+            "67",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let number = |key: &str| {
+        report[key]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{key}: {report}"))
+    };
+    assert!((number("zenith_deg") - 50.11162).abs() < 1e-5);
+    assert!((number("azimuth_deg") - 194.34024).abs() < 1e-5);
+    let sunrise = report["sunrise"].as_str().unwrap();
+    assert!(
+        sunrise.starts_with("2003-10-17T06:12:") && sunrise.ends_with("-07:00"),
+        "{sunrise}"
+    );
+    assert!(
+        report["sunset"]
+            .as_str()
+            .unwrap()
+            .starts_with("2003-10-17T17:")
+    );
+    for key in [
+        "direct_normal_illuminance_lux",
+        "diffuse_horizontal_illuminance_lux",
+        "sun_cct_k",
+    ] {
+        assert!(
+            report.get(key).is_some(),
+            "{key} is reported (null until the sky model)"
+        );
+    }
+
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_aquatint"))
+        .args([
+            "sun",
+            "--latitude",
+            "51.5",
+            "--longitude",
+            "0",
+            "--date-time",
+            "2026-06-21T18:30",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        stderr.contains("--date-time") && stderr.contains("HH:MM:SS"),
+        "{stderr}"
+    );
+}
