@@ -198,3 +198,65 @@ pub fn footprint_census(gbuffer: &GBuffer, camera: &PinholeCamera) -> FootprintC
         })
         .reduce(FootprintCensus::default, |a, b| a.merge(&b))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The spread against the slopes' actual variance over the sample's cell, for one
+    /// resolved sinusoid η = a cos(k·p) in several directions and phases and for 1, 4 and 16
+    /// samples a pixel: the cell's slopes −a k sin(k·(p₀ + δ)), δ on a fine grid over the
+    /// cell, have the variance tr(HΣH) to leading order in k·ℓ (ℓ the cell's size; 0.04 here,
+    /// so within 1 %).
+    #[test]
+    fn the_spread_is_the_slopes_variance_over_the_cell() {
+        let (amplitude, wavelength, focal_px) = (0.05, 20.0, 1000.0);
+        let k = std::f64::consts::TAU / wavelength;
+        // A sample 20 m ahead and 3 m below the camera: its plan direction is +y.
+        let position = DVec3::new(0.0, 20.0, -3.0);
+        let distance = position.length();
+        let mu = 3.0 / distance;
+        for samples in [1u32, 4, 16] {
+            let shrink = f64::from(samples).sqrt();
+            let (along, across) = (
+                distance / (focal_px * mu) / shrink,
+                distance / focal_px / shrink,
+            );
+            for angle_deg in [0.0f64, 35.0, 90.0] {
+                let direction =
+                    DVec2::new(angle_deg.to_radians().sin(), angle_deg.to_radians().cos());
+                let wave = direction * k;
+                for phase in [0.3f64, 1.0, 2.5] {
+                    // p₀ with k·p₀ = phase.
+                    let p0 = direction * (phase / k);
+                    let c = (wave.dot(p0)).cos();
+                    let hessian = [
+                        -amplitude * c * wave.x * wave.x,
+                        -amplitude * c * wave.x * wave.y,
+                        -amplitude * c * wave.y * wave.y,
+                    ];
+                    let spread = footprint_spread(hessian, position, focal_px, samples);
+                    let n = 64;
+                    let (mut sum, mut sum2) = (DVec2::ZERO, 0.0);
+                    for i in 0..n {
+                        for j in 0..n {
+                            let u = (i as f64 + 0.5) / n as f64 - 0.5;
+                            let v = (j as f64 + 0.5) / n as f64 - 0.5;
+                            // Across is x, along is y (the plan direction).
+                            let p = p0 + DVec2::new(u * across, v * along);
+                            let slope = -wave * (amplitude * wave.dot(p).sin());
+                            sum += slope;
+                            sum2 += slope.length_squared();
+                        }
+                    }
+                    let count = (n * n) as f64;
+                    let variance = sum2 / count - (sum / count).length_squared();
+                    assert!(
+                        (spread / variance - 1.0).abs() < 0.01,
+                        "{samples} spp, {angle_deg}°, phase {phase}: spread {spread:e} against {variance:e}"
+                    );
+                }
+            }
+        }
+    }
+}
