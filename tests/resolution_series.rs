@@ -190,7 +190,7 @@ fn the_windy_lake_looks_the_same_at_every_resolution() {
 
 /// Diagnostic (not a check): the sun's share and the rest of the water, at each resolution.
 #[test]
-#[ignore]
+#[ignore = "a diagnostic that prints the sun's share and row bands; run with --ignored --nocapture"]
 fn print_the_few_waves_terms_at_every_resolution() {
     let dark = {
         let mut s = few_waves_low_sun();
@@ -253,7 +253,8 @@ fn print_the_few_waves_terms_at_every_resolution() {
 /// what is compared is the slopes' density alone. Every pixel of the wide view is at least
 /// 1.65 m across on the water (all three waves, 0.5–6 m, unresolved: λ < 4L); the
 /// telephoto's at most 0.072 m (the 2 and 6 m waves resolved, the 0.5 m one at least 84 %).
-/// Measured 0.987; a Gaussian lobe of the same variance, 1.222.
+/// Measured 0.987; a Gaussian lobe of the same variance, 1.222 (once, with a build that
+/// skipped the table; no command repeats it).
 /// (At issue #18's grazing view, camera 3.6 m up and sun 8° high, the same comparison gave
 /// 0.841, a Gaussian lobe 1.083: the lobe's Smith masking, G1 of the view about 0.82 there,
 /// has no counterpart on the resolved facets; docs/waves.md §5.)

@@ -12,6 +12,7 @@ use aquatint::composite::HdrImage;
 use aquatint::optics::fresnel;
 use aquatint::render::{RenderSettings, prepare, render};
 use aquatint::scene::{Scene, parse_scene};
+use aquatint::shade::sun_pixels::pixel_solid_angle;
 use glam::{DVec2, DVec3};
 
 mod common;
@@ -67,19 +68,6 @@ fn scene_with_mesh(
 
 fn luminance(p: [f32; 3]) -> f64 {
     0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64
-}
-
-/// The solid angle of pixel (x, y): the two spherical triangles of its corners' rays
-/// (Van Oosterom & Strackee 1983).
-fn pixel_solid_angle(camera: &PinholeCamera, x: u32, y: u32) -> f64 {
-    let ray = |dx: f64, dy: f64| camera.ray_direction(DVec2::new(x as f64 + dx, y as f64 + dy));
-    let triangle = |a: DVec3, b: DVec3, c: DVec3| {
-        let num = a.dot(b.cross(c)).abs();
-        let den = 1.0 + a.dot(b) + b.dot(c) + c.dot(a);
-        2.0 * num.atan2(den)
-    };
-    let (a, b, c, d) = (ray(0.0, 0.0), ray(1.0, 0.0), ray(1.0, 1.0), ray(0.0, 1.0));
-    triangle(a, b, c) + triangle(a, c, d)
 }
 
 /// Σ (L_on − L_off) Ω_px [lx] over the pixels whose centre lies within 3 disk radii plus

@@ -196,6 +196,66 @@ fn rule_for(s: f64, tan_view: f64) -> VisibleFacetRule {
     VisibleFacetRule::blend(&row(j), &row(j + 1), fy)
 }
 
+/// The lobe about one shading normal for one view: the plane of incidence (`along`, and
+/// `across` it), the slope scale s = σ/√2 and the tabulated rule, shared by the sky's
+/// reflection and the rays a mesh is looked up along.
+struct LobeFrame {
+    to_camera: DVec3,
+    normal: DVec3,
+    mu: f64,
+    sin_view: f64,
+    along: DVec3,
+    across: DVec3,
+    s: f64,
+    across_tilt: f64,
+    rule: VisibleFacetRule,
+}
+
+impl LobeFrame {
+    fn new(view: DVec3, normal: DVec3, slope_variance: f64) -> LobeFrame {
+        let to_camera = -view;
+        let mu = to_camera.dot(normal).clamp(1e-6, 1.0);
+        let in_plane = to_camera - normal * mu;
+        let along = if in_plane.length_squared() > 1e-18 {
+            in_plane.normalize()
+        } else {
+            normal.any_orthonormal_vector()
+        };
+        let s = (0.5 * slope_variance.max(0.0)).sqrt();
+        let sin_view = (1.0 - mu * mu).sqrt();
+        LobeFrame {
+            to_camera,
+            normal,
+            mu,
+            sin_view,
+            along,
+            across: normal.cross(along),
+            s,
+            // The facets of slopes (s t, ±s u): normals ∝ n − z₁ e₁ ∓ z₂ e₂, of one length,
+            // and (e₂ ⟂ the camera's ray) at one angle to that ray, so of one Fresnel
+            // reflectance.
+            across_tilt: s * ACROSS_NODE,
+            rule: rule_for(s, sin_view / mu),
+        }
+    }
+
+    /// 1/|n − z₁ e₁ ∓ z₂ e₂| and the cosine to the camera's ray of the pair at t = z₁/s.
+    fn pair(&self, t: f64) -> (f64, f64) {
+        let s = self.s;
+        let inverse_length =
+            1.0 / (1.0 + (s * t).powi(2) + self.across_tilt * self.across_tilt).sqrt();
+        let cos_facet = ((self.mu - s * t * self.sin_view) * inverse_length).max(0.0);
+        (inverse_length, cos_facet)
+    }
+
+    /// The reflected direction of the pair's facet on side `sign` (±1) at t.
+    fn reflected(&self, t: f64, sign: f64, inverse_length: f64, cos_facet: f64) -> DVec3 {
+        let tilted = self.normal - self.along * (self.s * t);
+        let facet = (tilted - self.across * (sign * self.across_tilt)) * inverse_length;
+        facet * (2.0 * cos_facet) - self.to_camera
+    }
+}
+
 /// The reflection of `sky` by a surface of shading normal `normal` (unit) whose unresolved
 /// facets have total mean-square slope `slope_variance` (> 0), seen along `view` (unit,
 /// from the camera), for relative refractive index `eta`.
@@ -206,44 +266,21 @@ pub fn rough_reflection(
     slope_variance: f64,
     eta: f64,
 ) -> RoughReflection {
-    let to_camera = -view;
-    let mu = to_camera.dot(normal).clamp(1e-6, 1.0);
-    let in_plane = to_camera - normal * mu;
-    let along = if in_plane.length_squared() > 1e-18 {
-        in_plane.normalize()
-    } else {
-        normal.any_orthonormal_vector()
-    };
-    let across = normal.cross(along);
-    let s = (0.5 * slope_variance.max(0.0)).sqrt();
-    let sin_view = (1.0 - mu * mu).sqrt();
-    let rule = rule_for(s, sin_view / mu);
-    // The facets of slopes (s t, ±s u): normals ∝ n − z₁ e₁ ∓ z₂ e₂, of one length, and
-    // (e₂ ⟂ the camera's ray) at one angle to that ray, so of one Fresnel reflectance.
-    let across_tilt = s * ACROSS_NODE;
-    // 1/|n − z₁ e₁ ∓ z₂ e₂| and the cosine to the camera's ray of the pair at t = z₁/s.
-    let pair = |t: f64| {
-        let inverse_length = 1.0 / (1.0 + (s * t).powi(2) + across_tilt * across_tilt).sqrt();
-        let cos_facet = ((mu - s * t * sin_view) * inverse_length).max(0.0);
-        (inverse_length, cos_facet)
-    };
+    let lobe = LobeFrame::new(view, normal, slope_variance);
+    let rule = &lobe.rule;
     let mut sky_sum = Radiance::ZERO;
     let mut albedo = 0.0;
-    for (t, w) in rule.nodes.into_iter().zip(rule.weights) {
-        let (inverse_length, cos_facet) = pair(t);
+    for (&t, &w) in rule.nodes.iter().zip(&rule.weights) {
+        let (inverse_length, cos_facet) = lobe.pair(t);
         let fresnel = fresnel::reflectance(cos_facet, eta);
-        let tilted = normal - along * (s * t);
-        let incoming = |sign: f64| {
-            let facet = (tilted - across * (sign * across_tilt)) * inverse_length;
-            facet * (2.0 * cos_facet) - to_camera
-        };
+        let incoming = |sign: f64| lobe.reflected(t, sign, inverse_length, cos_facet);
         albedo += fresnel * w;
         sky_sum +=
             (sky.radiance(incoming(1.0)) + sky.radiance(incoming(-1.0))) * (0.5 * fresnel * w);
     }
     let mut facet_reflectance = 0.0;
-    for (t, w) in rule.visible_nodes.into_iter().zip(rule.visible_weights) {
-        facet_reflectance += fresnel::reflectance(pair(t).1, eta) * w;
+    for (&t, &w) in rule.visible_nodes.iter().zip(&rule.visible_weights) {
+        facet_reflectance += fresnel::reflectance(lobe.pair(t).1, eta) * w;
     }
     RoughReflection {
         sky: sky_sum * rule.unmasked,
@@ -262,28 +299,14 @@ pub fn lobe_rays(
     slope_variance: f64,
     eta: f64,
 ) -> [(DVec3, f64); 2 * NODES_ALONG] {
-    let to_camera = -view;
-    let mu = to_camera.dot(normal).clamp(1e-6, 1.0);
-    let in_plane = to_camera - normal * mu;
-    let along = if in_plane.length_squared() > 1e-18 {
-        in_plane.normalize()
-    } else {
-        normal.any_orthonormal_vector()
-    };
-    let across = normal.cross(along);
-    let s = (0.5 * slope_variance.max(0.0)).sqrt();
-    let sin_view = (1.0 - mu * mu).sqrt();
-    let rule = rule_for(s, sin_view / mu);
-    let across_tilt = s * ACROSS_NODE;
+    let lobe = LobeFrame::new(view, normal, slope_variance);
+    let rule = &lobe.rule;
     let mut rays = [(DVec3::Z, 0.0); 2 * NODES_ALONG];
-    for (k, (t, w)) in rule.nodes.into_iter().zip(rule.weights).enumerate() {
-        let inverse_length = 1.0 / (1.0 + (s * t).powi(2) + across_tilt * across_tilt).sqrt();
-        let cos_facet = ((mu - s * t * sin_view) * inverse_length).max(0.0);
+    for (k, (&t, &w)) in rule.nodes.iter().zip(&rule.weights).enumerate() {
+        let (inverse_length, cos_facet) = lobe.pair(t);
         let weight = 0.5 * fresnel::reflectance(cos_facet, eta) * w * rule.unmasked;
-        let tilted = normal - along * (s * t);
         for (j, sign) in [1.0, -1.0].into_iter().enumerate() {
-            let facet = (tilted - across * (sign * across_tilt)) * inverse_length;
-            rays[2 * k + j] = (facet * (2.0 * cos_facet) - to_camera, weight);
+            rays[2 * k + j] = (lobe.reflected(t, sign, inverse_length, cos_facet), weight);
         }
     }
     rays

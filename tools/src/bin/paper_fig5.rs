@@ -13,10 +13,8 @@ use aquatint::diff::{CompareOptions, compare};
 use aquatint::load::picture::Picture;
 use aquatint::optics::model::WaterModel;
 use aquatint::output::png::write_png;
-use aquatint::raster::{self, gbuffer::SurfaceKind};
-use aquatint::render::{RenderSettings, prepare, render};
+use aquatint::render::RenderSettings;
 use aquatint::scene::load_scene;
-use glam::Vec2;
 use std::path::{Path, PathBuf};
 
 const SCENES: [(&str, &str); 4] = [
@@ -64,20 +62,7 @@ fn main() -> anyhow::Result<()> {
                 samples_per_pixel: SAMPLES,
                 time_s: 0.0,
             };
-            let prepared = prepare(&scene, &settings)?;
-            let image = render(&prepared, &settings, &|| {});
-            let gbuffer = raster::render_gbuffer(
-                &prepared.geometry,
-                &prepared.camera,
-                Vec2::splat(0.5),
-                prepared.water.as_ref(),
-                &|| {},
-            );
-            let water: Vec<bool> = gbuffer
-                .samples
-                .iter()
-                .map(|s| s.kind == SurfaceKind::Water)
-                .collect();
+            let (image, water) = aquatint_tools::render_with_water_mask(&scene, &settings)?;
             let display = to_display(&image, scene.output.exposure_ev100, scene.output.tone_map);
             let suffix = if model == WaterModel::Paper {
                 "-paper"

@@ -10,10 +10,8 @@
 
 use aquatint::composite::{DisplayImage, HdrImage, tone::to_display};
 use aquatint::output::png::write_png;
-use aquatint::raster::{self, gbuffer::SurfaceKind};
-use aquatint::render::{RenderSettings, prepare, render};
+use aquatint::render::RenderSettings;
 use aquatint::scene::load_scene;
-use glam::Vec2;
 use std::path::PathBuf;
 
 const WIDTH: u32 = 320;
@@ -48,20 +46,7 @@ fn main() -> anyhow::Result<()> {
                 samples_per_pixel: (SAMPLES / (factor * factor)).max(1),
                 time_s: 0.0,
             };
-            let prepared = prepare(&scene, &settings)?;
-            let image = render(&prepared, &settings, &|| {});
-            let gbuffer = raster::render_gbuffer(
-                &prepared.geometry,
-                &prepared.camera,
-                Vec2::splat(0.5),
-                prepared.water.as_ref(),
-                &|| {},
-            );
-            let water: Vec<bool> = gbuffer
-                .samples
-                .iter()
-                .map(|s| s.kind == SurfaceKind::Water)
-                .collect();
+            let (image, water) = aquatint_tools::render_with_water_mask(&scene, &settings)?;
             averaged.push(box_down(&image, &water, factor));
         }
         let top = row as u32 * (HEIGHT + GAP);
